@@ -142,8 +142,8 @@ frames *frames_create(const model *m, const frames_opts *o, error *e) {
     const cfg_node *rn = cfg_get(root, "render");
     f->ground = cfg_bool(rn, "ground");
     f->vehicle_alpha = cfg_num(rn, "vehicle_alpha");
-    f->ground_z = 0;
-    for (int i = 0; i < m->nsurf; i++)
+    f->ground_z = m->veh.ground ? m->veh.ground_z : 0;
+    for (int i = 0; i < m->nsurf && !m->veh.ground; i++)
         if (m->surf[i].shape == SURF_PLANE) { f->ground_z = m->surf[i].pos[2]; break; }
     f->ncam = cams ? cfg_len(cams) : 1;
     double duration = m->sim.duration;
@@ -222,7 +222,7 @@ static int draw(frames *f, camera *c, const state *s, const char *label, error *
     const model *m = f->m;
     render_camera rc = camera_now(c, s);
     if (!render_begin(c->r, &rc, e)) return 0;
-    if (f->ground) render_draw_ground(c->r, f->ground_z);
+    if (f->ground) render_draw_ground(c->r, s->drop.bed ? s->drop.bed_top_z : f->ground_z);   /* the rig's roadbed */
     for (int i = 0; i < m->nsurf; i++) {
         if (c->surf_mesh[i] < 0) continue;
         /* surfaces are given in the vehicle frame: place them with its pose now */

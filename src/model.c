@@ -139,6 +139,12 @@ static int materials_build(model *m, error *e) {
         if (m->ground_material < 0)
             return error_set(e, EXIT_BAD_INPUT, "%s: ground.material \"%s\" is not defined", m->cfg->root->file, m->veh.ground_material);
     }
+    m->roadbed_material = -1;
+    if (m->veh.mode == MOTION_RIG && (m->veh.test == RIG_LEADING_DROP || m->veh.test == RIG_TRAILING_DROP)) {
+        m->roadbed_material = material_find(m->materials, m->veh.roadbed_material);
+        if (m->roadbed_material < 0)
+            return error_set(e, EXIT_BAD_INPUT, "%s: motion.roll.roadbed_material \"%s\" is not defined", m->cfg->root->file, m->veh.roadbed_material);
+    }
     return 1;
 }
 

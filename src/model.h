@@ -153,6 +153,7 @@ typedef struct model {
     int seg_material[MODEL_MAX_SEGMENTS];   /* material index per segment */
     int surf_material[MODEL_MAX_SURFACES];
     int ground_material;    /* material index of the world ground (free vehicle) */
+    int roadbed_material;   /* material index of the rig's moving roadbed (roadbed drops), else -1 */
     cfg_doc *cfg;           /* the resolved case (owned) */
 } model;
 

@@ -150,8 +150,11 @@ outputs *outputs_open(const model *m, const outdir *od, long n_samples, error *e
         if (!(o->belts = open_rec(od, "belts.csv", h, e))) goto fail;
     }
     if (m->veh.mode != MOTION_FIXED) {
-        if (!(o->veh = open_rec(od, "vehicle.csv", "time_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,roll_rate_deg_s,vx_m_s,vy_m_s,vz_m_s,"
-                                "sled_x_m,sled_v_m_s,sled_a_g", e))) goto fail;
+        n = (size_t)snprintf(h, REC_LINE_MAX, "time_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,roll_rate_deg_s,vx_m_s,vy_m_s,vz_m_s,"
+                             "sled_x_m,sled_v_m_s,sled_a_g");
+        if (m->veh.ground || m->roadbed_material >= 0) hdr(h, REC_LINE_MAX, &n, ",%s%s%s", "ground_force_N,ground_penetration_m", "", "");
+        if (m->roadbed_material >= 0) hdr(h, REC_LINE_MAX, &n, ",%s%s%s", "drop_m,roadbed_force_N,roadbed_fz_N", "", "");
+        if (!(o->veh = open_rec(od, "vehicle.csv", h, e))) goto fail;
     }
     /* sample buffers for the injury measures */
     o->cap = n_samples + 1;
@@ -375,6 +378,15 @@ void outputs_sample(outputs *o, const state *s) {
         rec_num(r, vec_dot(s->veh_vel, d), 5);
         double a = m->veh.mode == MOTION_SLED && t >= 0 && !m->veh.force_drive ? pulse_accel(m->veh.pulse, t) : vec_dot(s->veh_acc, d);
         rec_num(r, a / G0, 4);
+        if (m->veh.ground || m->roadbed_material >= 0) {
+            rec_num(r, s->ground_force, 2);
+            rec_num(r, s->ground_depth, 6);
+        }
+        if (m->roadbed_material >= 0) {
+            rec_num(r, roadbed_drop(s), 6);
+            rec_num(r, s->drop.force_N, 2);
+            rec_num(r, s->drop.force_z_N, 2);
+        }
         rec_end_row(r);
         if (fabs(s->roll_rate) > o->max_roll_rate) o->max_roll_rate = fabs(s->roll_rate);
         int moving = vec_norm(s->veh_vel) > 0.2 || fabs(s->roll_rate) > 10 / DEG;
@@ -541,6 +553,26 @@ void outputs_summary(outputs *o, const state *s, json_writer *w) {
         json_key(w, "rest_time_s");
         if (!o->moving_at_end) json_num(w, o->last_moving_t); else json_null(w);
         json_knum(w, "sled_displacement_m", s->sled_x);
+        if (m->roadbed_material >= 0) {
+            const roadbed_state *d = &s->drop;
+            json_key(w, "roadbed_drop");
+            json_obj(w);
+            json_knum(w, "drop_height_m", m->veh.drop_h);
+            json_knum(w, "roadbed_z_m", d->bed_top_z);
+            json_knum(w, "roadbed_speed_m_s", vec_norm(d->bed_vel) * (d->bed_vel[1] < 0 ? -1 : 1));
+            json_knum(w, "release_s", m->veh.drop_t0);
+            json_key(w, "touchdown_s");
+            if (d->touched) json_num(w, d->touchdown_t); else json_null(w);
+            json_key(w, "touchdown_roll_deg");
+            if (d->touched) json_num(w, d->touchdown_roll * DEG); else json_null(w);
+            json_key(w, "catch_s");
+            if (d->caught) json_num(w, d->catch_t); else json_null(w);
+            json_knum(w, "peak_roadbed_force_N", d->peak_force_N);
+            json_knum(w, "peak_roadbed_force_s", d->peak_force_t);
+            json_knum(w, "max_roof_penetration_m", d->max_depth_m);
+            json_knum(w, "roadbed_impulse_z_N_s", d->impulse_z_N_s);
+            json_end(w);
+        }
         json_end(w);
     }
 }

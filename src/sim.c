@@ -228,17 +228,18 @@ static int build_contacts(state *s, error *e) {
         snprintf(d.name, sizeof d.name, "%s", m->surf[i].name);
         if (contact_add_geom(s->cs, s->surf_geom[i], &d, e) < 0) return 0;
     }
-    dGeomID world_geoms[2] = {s->ground, s->curb};
-    for (int i = 0; i < 2; i++) {
+    dGeomID world_geoms[3] = {s->ground, s->curb, s->drop.bed_geom};
+    static const char *const world_names[3] = {"ground", "curb", "roadbed"};
+    for (int i = 0; i < 3; i++) {
         if (!world_geoms[i]) continue;
         contact_geom d = {0};
         d.kind = CONTACT_GROUND;
         d.owner = i;
         d.occupant = -1;
-        d.material = m->ground_material;
+        d.material = i == 2 ? m->roadbed_material : m->ground_material;
         d.category = CAT_GROUND;
         d.collide_mask = CAT_EXT | CAT_MESH | CAT_PRIM;
-        snprintf(d.name, sizeof d.name, "%s", i ? "curb" : "ground");
+        snprintf(d.name, sizeof d.name, "%s", world_names[i]);
         if (contact_add_geom(s->cs, world_geoms[i], &d, e) < 0) return 0;
     }
     /* Filter: jointed neighbours never collide; classes and named pairs from the case. */
@@ -406,6 +407,7 @@ state *sim_create(const model *m, error *e) {
     for (int i = 0; i < m->nseg; i++) build_segment(s, i);
     if (!build_vehicle(s, e)) { g_jump = NULL; sim_free(s); return NULL; }
     for (int i = 0; i < m->nsurf; i++) build_surface(s, i);
+    if (!roadbed_build(s, e)) { g_jump = NULL; sim_free(s); return NULL; }
     for (int j = 0; j < m->njoint; j++)
         if (!build_joint(s, j, e)) { g_jump = NULL; sim_free(s); return NULL; }
     pose_segments(s);
@@ -488,7 +490,7 @@ static void stage_drive(state *s) {
             double u = (x1 - x0) / h;
             dBodySetLinearVel(s->vehicle, u * d[0], u * d[1], u * d[2]);
         }
-    } else if (v->mode == MOTION_RIG) {
+    } else if (v->mode == MOTION_RIG && !roadbed_drive(s)) {
         double phi0, phi1, r0, r1;
         vehicle_rig_roll(v, t, &phi0, &r0);
         vehicle_rig_roll(v, t + h, &phi1, &r1);
@@ -680,6 +682,15 @@ static void energy_work(state *s) {
 static void stage_measure(state *s) {
     contact_measure(s->cs);
     energy_work(s);
+    s->ground_force = s->ground_depth = 0;
+    for (int i = 0; i < contact_pair_count(s->cs); i++) {
+        const contact_pair_sum *ps = contact_pair_get(s->cs, i);
+        int ka = contact_geom_get(s->cs, ps->geom_a)->kind, kb = contact_geom_get(s->cs, ps->geom_b)->kind;
+        if (!((ka == CONTACT_EXTERIOR && kb == CONTACT_GROUND) || (kb == CONTACT_EXTERIOR && ka == CONTACT_GROUND))) continue;
+        s->ground_force += ps->normal_N;
+        if (ps->max_depth_m > s->ground_depth) s->ground_depth = ps->max_depth_m;
+    }
+    roadbed_measure(s);
     for (int k = 0; k < s->m->nocc; k++) {
         int hg = s->head_geom[k], dom = -1;
         s->head_force[k] = hg >= 0 ? contact_force_from(s->cs, hg, 1u << CONTACT_SURFACE, s->head_force_w[k], &dom) : 0;

@@ -21,6 +21,7 @@
 #include "joint.h"
 #include "model.h"
 #include "restraint.h"
+#include "roadbed.h"
 
 #define SIM_MAX_CONTACTS 2048      /* contact points per step (more are dropped and counted) */
 #define SIM_MAX_EXCLUDED 64
@@ -45,6 +46,7 @@ typedef struct state {
     dBodyID vehicle;                           /* the vehicle/sled/rig body (NULL when fixed) */
     dGeomID ground, curb;                      /* world ground plane and curb (or NULL) */
     restraint_sys *rs;                         /* belts and tethers (or NULL) */
+    roadbed_state drop;                        /* the rig's roadbed drop (drop.carriage NULL: none) */
     /* vehicle frame now (world): origin, rotation, velocity, acceleration */
     double veh_pos[3], veh_R[9], veh_vel[3], veh_acc[3], veh_prev_vel[3];
     double roll;                               /* cumulative roll about the vehicle x axis, rad */
@@ -76,6 +78,8 @@ typedef struct state {
     double head_force[MODEL_MAX_OCCUPANTS];      /* |force| on each head from interior surfaces, N */
     double head_force_w[MODEL_MAX_OCCUPANTS][3]; /* the same as a vector, world, N */
     int head_surface[MODEL_MAX_OCCUPANTS];       /* surface index touched most (-1: none) */
+    double ground_force;     /* normal force of the ground, curb and roadbed on the vehicle exterior, N */
+    double ground_depth;     /* deepest exterior point in the ground, curb or roadbed this step, m */
     double head_point_w[MODEL_MAX_OCCUPANTS][3]; /* force-weighted contact point, world, m */
     /* energy bookkeeping (J) */
     double energy0;          /* kinetic + potential at the first step */

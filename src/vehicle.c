@@ -99,12 +99,12 @@ int vehicle_load(vehicle_model *v, const cfg_node *root, error *e) {
         v->roll_rate = cfg_num(rn, "rate_deg_s") * ROT_DEG;
         v->roll_angle = cfg_num(rn, "angle_deg") * ROT_DEG;
         if (v->roll_rate == 0) return cfg_error(e, rn, "rate_deg_s", "the roll rate must not be 0");
-        const char *test = cfg_str(rn, "test");
-        if (!strcmp(test, "quasi_static")) {
+        v->test = (rig_test)cfg_enum(rn, "test");
+        if (v->test == RIG_QUASI_STATIC) {
             /* a slow, quasi-static roll to 180 deg unless given otherwise */
             if (cfg_get(rn, "rate_deg_s")->defaulted) v->roll_rate = -15 * ROT_DEG;
             if (cfg_get(rn, "angle_deg")->defaulted) v->roll_angle = M_PI;
-        } else if (!strcmp(test, "drop_catch")) {
+        } else if (v->test == RIG_DROP_CATCH) {
             /* upside down (180 deg), no rotation: drop and catch */
             v->roll_angle = 0;
             /* turn the initial pose over about the roll axis: occupants are placed in it */
@@ -120,16 +120,30 @@ int vehicle_load(vehicle_model *v, const cfg_node *root, error *e) {
             memcpy(v->R0, R, sizeof R);
             v->drop_h = cfg_num(rn, "drop_height_m");
             v->drop_t0 = v->roll_start;
-        } else if (!strcmp(test, "leading_drop") || !strcmp(test, "trailing_drop")) {
-            /* the 360 deg roll with a drop timed so that the catch comes at 135 deg (leading side
-             * down: the roof's leading edge meets the roadbed) or 225 deg (trailing side) */
+        } else if (v->test == RIG_LEADING_DROP || v->test == RIG_TRAILING_DROP) {
+            /* the roll with a release timed so that the roof meets the roadbed at 135 deg (leading
+             * side down: the roof's leading edge strikes) or 225 deg (trailing side) */
             v->drop_h = cfg_num(rn, "drop_height_m");
-            double target = (!strcmp(test, "leading_drop") ? 135 : 225) * ROT_DEG;
-            double fall = sqrt(2 * v->drop_h / 9.81);
-            /* time the roll reaches the target angle (constant-rate part assumed) */
+            double target = (v->test == RIG_LEADING_DROP ? 135 : 225) * ROT_DEG;
+            double grav[3] = {0, 0, -9.81};
+            if (cfg_get(root, "sim")) cfg_vec3(cfg_get(root, "sim"), "gravity_m_s2", grav);
+            if (!(grav[2] < 0)) return cfg_error(e, rn, "test", "a roadbed drop needs gravity along -z (sim.gravity_m_s2)");
+            double fall = sqrt(2 * v->drop_h / -grav[2]);
+            /* the time the roll reaches the target angle (on the constant-rate part) */
             double w = fabs(v->roll_rate), T = v->roll_ramp;
             double t_target = v->roll_start + T + (target - 0.5 * w * T) / w;
             v->drop_t0 = t_target - fall;
+            v->touchdown_angle = (v->roll_rate < 0 ? -1 : 1) * target;
+            if (v->drop_t0 < v->roll_start + T)
+                return cfg_error(e, rn, "drop_height_m", "the release (%.3f s) must come after the ramp (%.3f s): raise rate_deg_s, shorten ramp_s or lower drop_height_m",
+                                 v->drop_t0, v->roll_start + T);
+            snprintf(v->roadbed_material, sizeof v->roadbed_material, "%s", cfg_str(rn, "roadbed_material"));
+            v->roadbed_speed_given = cfg_get(rn, "roadbed_speed_m_s") != NULL;
+            if (v->roadbed_speed_given) v->roadbed_speed = cfg_num(rn, "roadbed_speed_m_s");
+            v->carriage_mass = cfg_num(rn, "carriage_kg");
+            if (v->roll_angle < target + 45 * ROT_DEG)
+                return cfg_error(e, rn, "angle_deg", "a %s needs angle_deg of at least %.0f (found %.0f)",
+                                 v->test == RIG_LEADING_DROP ? "leading_drop" : "trailing_drop", target / ROT_DEG + 45, v->roll_angle / ROT_DEG);
         }
         v->catch_s = cfg_num(rn, "catch_s");
         double ramp_angle = fabs(v->roll_rate) * v->roll_ramp;   /* both ramps together */
@@ -179,7 +193,7 @@ void vehicle_rig_roll(const vehicle_model *v, double t, double *phi, double *rat
 void vehicle_rig_drop(const vehicle_model *v, double t, double *z, double *rate) {
     *z = 0;
     *rate = 0;
-    if (v->drop_h <= 0 || t <= v->drop_t0) return;
+    if (v->test != RIG_DROP_CATCH || v->drop_h <= 0 || t <= v->drop_t0) return;
     const double g = 9.81, tf = sqrt(2 * v->drop_h / g), vf = g * tf;
     double u = t - v->drop_t0;
     if (u < tf) { *z = -0.5 * g * u * u; *rate = -g * u; return; }
@@ -203,6 +217,15 @@ void vehicle_describe(const vehicle_model *v, char *buf, size_t n) {
         snprintf(buf, n, "rollover rig: %.0f deg roll about [%.2f %.2f %.2f] at %.0f deg/s (ramps %.2f s), from %.2f s to %.2f s",
                  v->roll_angle / ROT_DEG, v->axis_dir[0], v->axis_dir[1], v->axis_dir[2], v->roll_rate / ROT_DEG, T,
                  v->roll_start, v->roll_start + total);
+        if (v->test == RIG_DROP_CATCH || v->test == RIG_LEADING_DROP || v->test == RIG_TRAILING_DROP) {
+            size_t k = strlen(buf);
+            if (v->test == RIG_DROP_CATCH)
+                snprintf(buf + k, n - k, "; inverted drop of %.3f m at %.3f s, caught over %.3f s", v->drop_h, v->drop_t0, v->catch_s);
+            else
+                snprintf(buf + k, n - k, "; released at %.3f s onto a %s roadbed %.3f m below the roof at %.0f deg (%s, carriage %.0f kg)",
+                         v->drop_t0, v->roadbed_material, v->drop_h, v->touchdown_angle / ROT_DEG,
+                         v->roadbed_speed_given ? "roadbed speed given" : "roadbed moving with the roof", v->carriage_mass);
+        }
         break;
     }
     case MOTION_FREE:

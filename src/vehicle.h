@@ -30,6 +30,9 @@
 
 typedef enum { MOTION_FIXED, MOTION_SLED, MOTION_RIG, MOTION_FREE } motion_mode;
 
+/* Rig test modes (motion.roll.test; the order of the schema's enum). */
+typedef enum { RIG_PURE_ROLL, RIG_QUASI_STATIC, RIG_DROP_CATCH, RIG_LEADING_DROP, RIG_TRAILING_DROP } rig_test;
+
 typedef struct vehicle_model {
     motion_mode mode;
     char name[64];
@@ -47,7 +50,15 @@ typedef struct vehicle_model {
     double axis_dir[3];     /* vehicle frame, unit */
     double roll_start, roll_ramp, roll_rate, roll_angle;   /* s, s, rad/s (signed), rad (>0) */
     double roll_initial;    /* rad: drop_catch starts inverted (pi) */
-    double drop_h, drop_t0, catch_s;   /* drop tests: height (m), start (s), catch duration (s); drop_h 0: none */
+    rig_test test;
+    double drop_h, drop_t0, catch_s;   /* drop tests: height (m), release (s), catch duration (s, drop_catch) */
+    /* roadbed drops (leading_drop / trailing_drop, roadbed.h): the buck is released at drop_t0
+     * and falls onto a roadbed placed drop_h below its lowest exterior point at touchdown_angle */
+    double touchdown_angle; /* signed roll angle (rad) the drop is timed for: ±135° / ±225° */
+    char roadbed_material[32];
+    int roadbed_speed_given;          /* 0: the roadbed moves with the roof at touchdown (no slip) */
+    double roadbed_speed;             /* given speed along world y, m/s */
+    double carriage_mass;             /* drop carriage riding on the vertical guide, kg */
     /* ground (free vehicle) */
     int ground;
     double ground_z;
@@ -62,8 +73,9 @@ int vehicle_load(vehicle_model *v, const cfg_node *root, error *e);
 void vehicle_free(vehicle_model *v);
 /* Prescribed rig roll angle φ(t) (rad) and its rate (rad/s). */
 void vehicle_rig_roll(const vehicle_model *v, double t, double *phi, double *rate);
-/* Prescribed vertical drop of the rig (drop tests): z(t) ≤ 0 (m) and its rate (m/s): free fall
- * from drop_t0 for sqrt(2h/g), then a constant deceleration over catch_s to rest. */
+/* Prescribed vertical drop of the rig in the drop_catch test: z(t) ≤ 0 (m) and its rate (m/s):
+ * free fall from drop_t0 for sqrt(2h/g), then a constant deceleration over catch_s to rest.
+ * 0 for every other test (roadbed drops are dynamic: roadbed.h). */
 void vehicle_rig_drop(const vehicle_model *v, double t, double *z, double *rate);
 /* One line about the motion for `crashbox check` (pulse delta-v, peak, duration; roll profile). */
 void vehicle_describe(const vehicle_model *v, char *buf, size_t n);

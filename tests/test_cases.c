@@ -343,6 +343,7 @@ TEST(cases_rig_drop_and_catch_follows_its_profile) {
     REQUIRE(v);
     const double *t = csv_column(v, "time_s"), *z = csv_column(v, "z_m"), *qx = csv_column(v, "qx");
     vehicle_model vm = {0};
+    vm.test = RIG_DROP_CATCH;
     vm.drop_h = 0.15;
     vm.drop_t0 = 0;
     vm.catch_s = 0.02;

@@ -1,0 +1,167 @@
+/* test_roadbed.c — the rig's roadbed drops (roadbed.h): the released buck falls freely, meets
+ * the roadbed when and where the drop was timed for, the roadbed moves with the roof, the
+ * roadbed's impulse equals the change of momentum, and the catch holds the buck off the road. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "config.h"
+#include "fixture.h"
+#include "jsonread.h"
+#include "model.h"
+#include "sim.h"
+#include "test.h"
+
+/* The DRoTS buck alone (no occupant), leading- or trailing-side drop; extra is appended to the
+ * motion.roll map. */
+static model *bare_buck(const char *test, const char *extra) {
+    char text[2048], cwd[1024];
+    if (!getcwd(cwd, sizeof cwd)) return NULL;
+    snprintf(text, sizeof text,
+             "name: drop\nsim: {duration_s: 1.2, dt_s: 0.0005, iterations: 30}\nlimits: {max_penetration_m: 0.3}\n"
+             "materials: %s/configs/materials.yaml\nvehicle: %s/configs/vehicles/drots_rig.yaml\n"
+             "motion: {mode: rig, roll: {test: %s, angle_deg: 720, rate_deg_s: -270, ramp_s: 0.25, drop_height_m: 0.15%s}}\n"
+             "occupants: []\n", cwd, cwd, test, extra);
+    const char *path = test_write_file("drop.yaml", text);
+    error e = {0};
+    cfg_doc *d = cfg_load(path, NULL, 0, &e);
+    if (!d) { fprintf(stderr, "  %s\n", e.msg); return NULL; }
+    model *m = model_load(d, path, &e);
+    if (!m) fprintf(stderr, "  %s\n", e.msg);
+    return m;
+}
+
+/* Vertical momentum of buck + carriage, kg·m/s. */
+static double momentum_z(const state *s) {
+    return s->m->veh.mass * dBodyGetLinearVel(s->vehicle)[2] + s->m->veh.carriage_mass * dBodyGetLinearVel(s->drop.carriage)[2];
+}
+
+TEST(roadbed_drop_falls_freely_and_meets_the_roadbed_at_the_timed_angle) {
+    /* After the release the buck (rolling about its own COM, so its hinge carries no load) and
+     * the carriage fall freely. ODE's semi-implicit Euler gives z_n = -g h^2 n(n+1)/2 after n
+     * steps exactly; the hinge and guide are solved iteratively, so allow 1e-6 m. The roof meets
+     * the roadbed after sqrt(2 d/g) = 0.1749 s for d = 0.15 m: the discrete fall lags by g h t/2
+     * (0.4 mm, 0.25 ms) and the roof edge is still 3 deg short of its lowest point at -135 deg,
+     * so it comes down a little faster than the axis: allow 5 ms and 3 deg. */
+    model *m = bare_buck("leading_drop", "");
+    REQUIRE(m);
+    error e = {0};
+    state *s = sim_create(m, &e);
+    REQUIRE(s);
+    REQUIRE(s->drop.carriage != NULL);
+    const double g = 9.81, h = m->sim.dt;
+    double worst = 0;
+    while (!s->drop.touched && s->t < 1.0) {
+        REQUIRE(sim_step(s));
+        if (s->drop.released && !s->drop.touched) {
+            double n = round((s->t - s->drop.release_t) / h);
+            double err = fabs(roadbed_drop(s) - (-g * h * h * n * (n + 1) / 2));
+            if (err > worst) worst = err;
+        }
+    }
+    REQUIRE(s->drop.touched);
+    double fall = s->drop.touchdown_t - s->drop.release_t;
+    fprintf(stderr, "  free-fall error %.2e m; touchdown after %.4f s (%.4f s expected) at %.2f deg\n", worst, fall,
+            sqrt(2 * 0.15 / g), s->drop.touchdown_roll * 180 / M_PI);
+    CHECK(worst < 1e-6);
+    CHECK_NEAR(fall, sqrt(2 * 0.15 / g), 0.005);
+    CHECK_NEAR(s->drop.touchdown_roll * 180 / M_PI, -135, 3);
+    sim_free(s);
+    model_free(m);
+}
+
+TEST(roadbed_moves_with_the_roof_and_its_impulse_is_the_momentum_change) {
+    /* Rolling without slip: at the first contact the roof point and the roadbed move together
+     * horizontally. The contact point is the collider's, a few mm from the exact lowest point
+     * (0.004 rad of roll at 4.7 rad/s x 1.1 m): slip below 5 % of the roadbed speed.
+     * Impulse-momentum over the roof impact (touchdown to the catch, the guide carrying no
+     * vertical force): sum F_z h = dp_z + M g dt for buck + carriage; the contact feedback is
+     * the very force the step applied, so it holds to the solver's convergence: 1 %. */
+    model *m = bare_buck("leading_drop", "");
+    REQUIRE(m);
+    error e = {0};
+    state *s = sim_create(m, &e);
+    REQUIRE(s);
+    const double g = 9.81, h = m->sim.dt, M = m->veh.mass + m->veh.carriage_mass;
+    double p_before = 0, t_before = 0, slip = NAN;
+    while (!s->drop.touched && s->t < 1.0) {
+        p_before = momentum_z(s);
+        t_before = s->t;
+        REQUIRE(sim_step(s));
+    }
+    REQUIRE(s->drop.touched);
+    for (int i = 0; i < contact_pair_count(s->cs); i++) {
+        const contact_pair_sum *ps = contact_pair_get(s->cs, i);
+        dVector3 vp;
+        dBodyGetPointVel(s->vehicle, ps->point_w[0], ps->point_w[1], ps->point_w[2], vp);
+        slip = hypot(vp[0] - s->drop.bed_vel[0], vp[1] - s->drop.bed_vel[1]);
+    }
+    double impulse = s->drop.impulse_z_N_s;   /* the touchdown step's share is in already */
+    impulse -= s->drop.force_z_N * h;
+    while (!s->drop.caught && s->t < 1.2) REQUIRE(sim_step(s));
+    REQUIRE(s->drop.caught);
+    double dp = momentum_z(s) - p_before, dt = s->t - t_before;
+    double J = s->drop.impulse_z_N_s - impulse;   /* over the steps from t_before on */
+    fprintf(stderr, "  roadbed %.3f m/s, slip %.3f m/s; impulse %.1f N s, dp + M g dt = %.1f N s; peak %.0f N, roof in %.1f mm\n",
+            s->drop.bed_vel[1], slip, J, dp + M * g * dt, s->drop.peak_force_N, s->drop.max_depth_m * 1000);
+    CHECK(s->drop.bed_vel[1] < -1);            /* left side down: the roadbed runs towards -y */
+    CHECK(slip < 0.05 * fabs(s->drop.bed_vel[1]));
+    CHECK_REL(J, dp + M * g * dt, 0.01);
+    CHECK(s->drop.peak_force_N > M * g);       /* an impact, not a touch */
+    sim_free(s);
+    model_free(m);
+}
+
+TEST(roadbed_catch_holds_the_buck_off_the_road) {
+    /* After the rebound the ratchet never lets the carriage sink by more than the stop's soft
+     * give (ERP 0.2 of a step's fall: well under 1 mm), so the roof stays off the roadbed. A
+     * stationary roadbed (roadbed_speed_m_s: 0) drags the roof: it changes the roll rate more
+     * than the synchronised one. */
+    double dw[2];
+    for (int k = 0; k < 2; k++) {
+        model *m = bare_buck("trailing_drop", k ? ", roadbed_speed_m_s: 0" : "");
+        REQUIRE(m);
+        error e = {0};
+        state *s = sim_create(m, &e);
+        REQUIRE(s);
+        while (!s->drop.released) REQUIRE(sim_step(s));
+        double w0 = s->roll_rate;
+        while (!s->drop.caught && s->t < 1.2) REQUIRE(sim_step(s));
+        REQUIRE(s->drop.caught);
+        dw[k] = fabs(s->roll_rate - w0);
+        double z_catch = roadbed_drop(s), lowest = z_catch;
+        while (s->t < 1.2) {
+            REQUIRE(sim_step(s));
+            double z = roadbed_drop(s);
+            if (z < lowest) lowest = z;
+        }
+        fprintf(stderr, "  %s roadbed: roll-rate change %.3f rad/s; caught at %.4f m, lowest after %.4f m\n",
+                k ? "stationary" : "moving", dw[k], z_catch, lowest);
+        CHECK(lowest > z_catch - 1e-3);
+        CHECK_NEAR(s->drop.touchdown_roll * 180 / M_PI, -225, 3);
+        sim_free(s);
+        model_free(m);
+    }
+    CHECK(dw[0] < 0.5 * dw[1]);
+}
+
+TEST(roadbed_case_with_two_occupants_runs_and_reports_the_drop) {
+    /* The shipped rig case as a leading-side drop: the run completes, summary.json reports the
+     * touchdown, and vehicle.csv carries the drop and the roadbed force. */
+    REQUIRE(fixture_run_case("cases/rig_pure_roll_aware.yaml", "lead", "motion.roll.test=leading_drop", "sim.duration_s=0.9", NULL) == 0);
+    char p[1200];
+    snprintf(p, sizeof p, "%s/lead/summary.json", test_tmpdir());
+    error e = {0};
+    json_value *v = jsonread_file(p, &e);
+    REQUIRE(v);
+    double td = NAN, F = NAN, ang = NAN;
+    CHECK(jsonread_path_number(v, "vehicle.roadbed_drop.touchdown_s", &td));
+    CHECK(jsonread_path_number(v, "vehicle.roadbed_drop.peak_roadbed_force_N", &F));
+    CHECK(jsonread_path_number(v, "vehicle.roadbed_drop.touchdown_roll_deg", &ang));
+    fprintf(stderr, "  touchdown %.3f s at %.1f deg, peak %.0f N\n", td, ang, F);
+    CHECK(td > 0.5 && td < 0.8);
+    CHECK(F > 1.5e4);
+    CHECK_NEAR(ang, -135, 3);
+    jsonread_free(v);
+}
