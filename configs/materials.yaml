@@ -2,16 +2,25 @@
 #
 # Shape (maps 1:1 onto `material` / `material_pair` in src/material.h):
 #   materials.<name>:                 name = material.name (unique, 1..31 chars)
-#     law:           linear | hertz | hunt_crossley            (material.law)
-#     k:             stiffness, N/m (linear), N/m^1.5 (hertz), N/m^n (hunt_crossley); [1, 1e12]
+#     law:           linear | hertz | hunt_crossley | crush    (material.law)
+#     k:             stiffness, N/m (linear; crush: loading), N/m^1.5 (hertz), N/m^n
+#                    (hunt_crossley); [1, 1e12]
 #     exponent:      n of hunt_crossley, [1, 3], default 1.5; only with hunt_crossley
-#     c_Ns_per_m:    viscous damping, N·s/m, [0, 1e7]; only with linear / hertz (default 0)
+#     c_Ns_per_m:    viscous damping, N·s/m, [0, 1e7]; only with linear / hertz / crush (default 0)
 #     alpha_s_per_m: Hunt–Crossley dissipation, s/m, [0, 100]; only with hunt_crossley (default 0)
 #     mu:            Coulomb friction, [0, 5]
+#     unload_k_N_m:  crush only, required: unloading/reloading stiffness, N/m, [k, 1e12]
+#     f_max_N:       crush only: plateau (yield) force, N, [0, 1e9]; absent or 0 = no plateau
 #     source:        text, required: where the numbers come from (not used by the program)
 #   pairs: list of per-pair overrides; a, b (unordered) name materials; any subset of law, k,
-#     exponent, c_Ns_per_m, alpha_s_per_m, mu (material_pair.set gets a bit per key given);
-#     source required.
+#     exponent, c_Ns_per_m, alpha_s_per_m, mu, unload_k_N_m, f_max_N (material_pair.set gets a
+#     bit per key given); source required.
+#
+# crush is elastic-plastic with a permanent set, for structures that crush (roofs, pillars):
+# loading along F = min(k·δ, f_max) to the deepest penetration δ_max the geom pair has reached,
+# unloading and reloading along unload_k, so the pair keeps the set δ_max − F(δ_max)/unload_k
+# and carries no force while its penetration is within that set. A crush side makes the pair
+# crush; k and unload_k combine in series with the other side (src/material.h).
 #
 # What k means here. ODE contacts are lumped point contacts: k is the effective stiffness of the
 # WHOLE contact between two geoms (contact.c divides it among the contact points of the pair each

@@ -18,21 +18,23 @@ struct material_table {
  * Laws and checks
  * =========================================================================================== */
 
-static const char *const law_names[] = {"linear", "hertz", "hunt_crossley"};
+static const char *const law_names[MATERIAL_LAW_COUNT] = {"linear", "hertz", "hunt_crossley",
+                                                          "crush"};
 
 int material_law_parse(const char *s, material_law *law) {
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < MATERIAL_LAW_COUNT; i++)
         if (s && strcmp(s, law_names[i]) == 0) { *law = (material_law)i; return 1; }
     return 0;
 }
 
 const char *material_law_name(material_law law) {
-    return (unsigned)law < 3 ? law_names[law] : "?";
+    return (unsigned)law < MATERIAL_LAW_COUNT ? law_names[law] : "?";
 }
 
-/* The exponent a law implies: 1 (linear), 1.5 (hertz), the given one or 1.5 (hunt_crossley). */
+/* The exponent a law implies: 1 (linear, crush), 1.5 (hertz), the given one or 1.5
+ * (hunt_crossley). */
 static double law_exponent(material_law law, double given) {
-    if (law == MATERIAL_LINEAR) return 1.0;
+    if (law == MATERIAL_LINEAR || law == MATERIAL_CRUSH) return 1.0;
     if (law == MATERIAL_HERTZ) return 1.5;
     return given > 0 ? given : 1.5;
 }
@@ -56,11 +58,39 @@ static int check_name(error *e, const char *what, const char *name) {
     return 1;
 }
 
+/* The crush keys: unload_k (required, >= k) and f_max of a crush material or pair; or, for
+ * another law, that neither is given (given_u / given_f: the key is present). */
+static int crush_check(error *e, const char *what, material_law law, double k, double u,
+                       int given_u, double f, int given_f) {
+    if (law != MATERIAL_CRUSH) {
+        if (given_u)
+            return error_set(e, EXIT_BAD_INPUT, "%s.unload_k_N_m: only the crush law takes an "
+                             "unloading stiffness, the law is %s", what, material_law_name(law));
+        if (given_f)
+            return error_set(e, EXIT_BAD_INPUT, "%s.f_max_N: only the crush law takes a plateau "
+                             "force, the law is %s", what, material_law_name(law));
+        return 1;
+    }
+    if (!given_u)
+        return error_set(e, EXIT_BAD_INPUT, "%s.unload_k_N_m: the crush law needs an unloading "
+                         "stiffness >= k = %g N/m, none given", what, k);
+    if (isfinite(u) && u < k && u >= MATERIAL_K_MIN)
+        return error_set(e, EXIT_BAD_INPUT, "%s.unload_k_N_m: the unloading stiffness must be >= "
+                         "the loading k = %g N/m, found %g", what, k, u);
+    if (!check_range(e, what, "unload_k_N_m", u, k > MATERIAL_K_MIN ? k : MATERIAL_K_MIN,
+                     MATERIAL_K_MAX))
+        return 0;
+    return check_range(e, what, "f_max_N", f, 0, MATERIAL_F_MAX_MAX);
+}
+
 /* Checks one material; `what` is "materials.<name>". */
 static int material_check(const material *m, const char *what, error *e) {
-    if ((unsigned)m->law > MATERIAL_HUNT_CROSSLEY)
-        return error_set(e, EXIT_BAD_INPUT, "%s.law: expected linear, hertz or hunt_crossley", what);
+    if ((unsigned)m->law >= MATERIAL_LAW_COUNT)
+        return error_set(e, EXIT_BAD_INPUT, "%s.law: expected linear, hertz, hunt_crossley or crush",
+                         what);
     if (!check_range(e, what, "k", m->k, MATERIAL_K_MIN, MATERIAL_K_MAX)) return 0;
+    if (!crush_check(e, what, m->law, m->k, m->unload_k, m->unload_k != 0, m->f_max, m->f_max != 0))
+        return 0;
     if (m->law == MATERIAL_HUNT_CROSSLEY) {
         if (m->exponent != 0 &&
             !check_range(e, what, "exponent", m->exponent, MATERIAL_EXPONENT_MIN, MATERIAL_EXPONENT_MAX))
@@ -85,8 +115,9 @@ static int material_check(const material *m, const char *what, error *e) {
 
 /* Checks the fields an override gives; `what` is "pairs[i] (a, b)". */
 static int pair_check(const material_pair *p, const char *what, error *e) {
-    if ((p->set & MATERIAL_SET_LAW) && (unsigned)p->law > MATERIAL_HUNT_CROSSLEY)
-        return error_set(e, EXIT_BAD_INPUT, "%s.law: expected linear, hertz or hunt_crossley", what);
+    if ((p->set & MATERIAL_SET_LAW) && (unsigned)p->law >= MATERIAL_LAW_COUNT)
+        return error_set(e, EXIT_BAD_INPUT, "%s.law: expected linear, hertz, hunt_crossley or crush",
+                         what);
     if ((p->set & MATERIAL_SET_K) && !check_range(e, what, "k", p->k, MATERIAL_K_MIN, MATERIAL_K_MAX))
         return 0;
     if ((p->set & MATERIAL_SET_EXPONENT) &&
@@ -98,6 +129,12 @@ static int pair_check(const material_pair *p, const char *what, error *e) {
         !check_range(e, what, "alpha_s_per_m", p->alpha, 0, MATERIAL_ALPHA_MAX))
         return 0;
     if ((p->set & MATERIAL_SET_MU) && !check_range(e, what, "mu", p->mu, 0, MATERIAL_MU_MAX))
+        return 0;
+    if ((p->set & MATERIAL_SET_UNLOAD_K) &&
+        !check_range(e, what, "unload_k_N_m", p->unload_k, MATERIAL_K_MIN, MATERIAL_K_MAX))
+        return 0;
+    if ((p->set & MATERIAL_SET_F_MAX) &&
+        !check_range(e, what, "f_max_N", p->f_max, 0, MATERIAL_F_MAX_MAX))
         return 0;
     return 1;
 }
@@ -127,6 +164,11 @@ static int resolve(const material *m1, const material *m2, const material_pair *
         law = m[soft]->law;
         n = n_i[soft];
     }
+    /* a crush side makes the pair crush (exponent 1), softer or not */
+    if (m1->law == MATERIAL_CRUSH || m2->law == MATERIAL_CRUSH) {
+        law = MATERIAL_CRUSH;
+        n = 1.0;
+    }
     if (set & MATERIAL_SET_LAW) {
         double keep = law == MATERIAL_HUNT_CROSSLEY ? n : 0;
         law = ov->law;
@@ -138,15 +180,43 @@ static int resolve(const material *m1, const material *m2, const material_pair *
                          what, material_law_name(law), n, ov->exponent);
 
     /* secant equivalents in exponent n, series stiffness k = (Σ k_i^(-1/n))^(-n), shares w_i */
-    double kq[2], s = 0;
+    double kq[2], ksec[2], s = 0;
     for (int i = 0; i < 2; i++) {
-        double ki = m[i]->k * pow(dref, n_i[i] - n);
-        kq[i] = pow(ki, -1.0 / n);
+        ksec[i] = m[i]->k * pow(dref, n_i[i] - n);
+        kq[i] = pow(ksec[i], -1.0 / n);
         s += kq[i];
     }
     double w[2] = {kq[0] / s, kq[1] / s};
     double k = pow(s, -n);
     if (set & MATERIAL_SET_K) k = ov->k;
+
+    /* crush: unloading stiffnesses in series (an elastic side with its secant k), the smaller
+     * nonzero plateau; an override's values win. */
+    double unload_k = 0, f_max = 0;
+    if (law == MATERIAL_CRUSH) {
+        double cu = 0;
+        int crush_sides = 0;
+        for (int i = 0; i < 2; i++) {
+            int crush = m[i]->law == MATERIAL_CRUSH;
+            crush_sides += crush;
+            cu += crush ? pow(m[i]->unload_k, -1.0 / n) : kq[i];   /* as in s: u_i = k_i gives k */
+            if (crush && m[i]->f_max > 0 && (f_max == 0 || m[i]->f_max < f_max)) f_max = m[i]->f_max;
+        }
+        if (set & MATERIAL_SET_UNLOAD_K) unload_k = ov->unload_k;
+        else if (crush_sides > 0) unload_k = pow(cu, -n);
+        if (set & MATERIAL_SET_F_MAX) f_max = ov->f_max;
+        if (!(set & MATERIAL_SET_UNLOAD_K) && crush_sides == 0)
+            return error_set(e, EXIT_BAD_INPUT, "%s.unload_k_N_m: the pair law crush needs an "
+                             "unloading stiffness (neither material is crush), none given", what);
+        if (unload_k < k)
+            return error_set(e, EXIT_BAD_INPUT, "%s.unload_k_N_m: the pair's unloading stiffness "
+                             "must be >= its loading k = %g N/m, found %g%s", what, k, unload_k,
+                             (set & MATERIAL_SET_UNLOAD_K) ? "" : " (combined)");
+    } else if (set & (MATERIAL_SET_UNLOAD_K | MATERIAL_SET_F_MAX)) {
+        return error_set(e, EXIT_BAD_INPUT, "%s.%s: only the crush law takes it, the pair law is %s",
+                         what, (set & MATERIAL_SET_UNLOAD_K) ? "unload_k_N_m" : "f_max_N",
+                         material_law_name(law));
+    }
 
     /* damping: viscous equivalents c_i at the pair's reference force, c = Σ w_i²·c_i */
     double fref = k * pow(dref, n);
@@ -172,7 +242,7 @@ static int resolve(const material *m1, const material *m2, const material_pair *
     double mu = m1->mu + m2->mu > 0 ? 2.0 * m1->mu * m2->mu / (m1->mu + m2->mu) : 0.0;
     if (set & MATERIAL_SET_MU) mu = ov->mu;
 
-    *out = (material_params){law, k, n, c, alpha, mu};
+    *out = (material_params){law, k, n, c, alpha, mu, unload_k, f_max};
     return 1;
 }
 

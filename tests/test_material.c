@@ -30,6 +30,14 @@ static material mat_hc(const char *name, double k, double n, double alpha, doubl
     return m;
 }
 
+static material mat_crush(const char *name, double k, double u, double f_max, double c, double mu) {
+    material m = mat_lin(name, k, c, mu);
+    m.law = MATERIAL_CRUSH;
+    m.unload_k = u;
+    m.f_max = f_max;
+    return m;
+}
+
 /* Two linear springs in series: 1/k = 1/k1 + 1/k2 (k1 = 1e5, k2 = 4e5 → 8e4). Damping by the
  * deformation shares w1 = k2/(k1+k2) = 0.8, w2 = 0.2: c = 0.64·c1 + 0.04·c2. Friction harmonic
  * mean 2·0.5·0.3/0.8 = 0.375. Hand-worked, so exact up to rounding (1e-12). */
@@ -115,6 +123,202 @@ TEST(material_combine_mixed_laws) {
     CHECK(p.law == MATERIAL_HUNT_CROSSLEY);
     CHECK_NEAR(p.exponent, 1.5, 0);
     CHECK(p.alpha > 0.39 && p.alpha <= 0.4);   /* the rigid side takes a tiny share */
+}
+
+/* Crush wins the law and combines in series. A crush roof (k1 = 1e5, u1 = 4e5 N/m, f_max 2 kN,
+ * c 500) on a linear 4e5 N/m partner (c 1000): k = 8e4, u = (1/4e5 + 1/4e5)^-1 = 2e5, f_max 2 kN,
+ * c = 0.8²·500 + 0.2²·1000 (shares from the loading k, as linear). The series model is exact:
+ * the pair's set δ_max − F/u at F = k·δ_max equals the crush side's own set F·(1/k1 − 1/u1)
+ * (the elastic side recovers). Hand-worked, exact to rounding (1e-12). */
+TEST(material_combine_crush_series) {
+    material a = mat_crush("roof", 1e5, 4e5, 2000, 500, 0.5), b = mat_lin("b", 4e5, 1000, 0.3);
+    material_params p, q;
+    material_combine(&a, &b, &p);
+    material_combine(&b, &a, &q);
+    CHECK(p.law == MATERIAL_CRUSH && q.law == MATERIAL_CRUSH);
+    CHECK_NEAR(p.exponent, 1.0, 0);
+    CHECK_REL(p.k, 8e4, 1e-12);
+    CHECK_REL(p.unload_k, 2e5, 1e-12);
+    CHECK_REL(p.f_max, 2000, 0);
+    CHECK_REL(p.c, 0.64 * 500 + 0.04 * 1000, 1e-12);
+    CHECK_NEAR(p.alpha, 0, 0);
+    CHECK_REL(p.mu, 0.375, 1e-12);
+    CHECK_REL(q.k, p.k, 1e-15);
+    CHECK_REL(q.unload_k, p.unload_k, 1e-15);
+    CHECK_REL(q.f_max, p.f_max, 0);
+    double dmax = 0.01, F = p.k * dmax;
+    CHECK_REL(dmax - F / p.unload_k, F * (1 / a.k - 1 / a.unload_k), 1e-12);
+    /* on rigid ground the crush side's values (within the compliance ratio 4e5/1e12) */
+    material g = mat_lin("ground", 1e12, 0, 0.5);
+    material_combine(&a, &g, &p);
+    CHECK(p.law == MATERIAL_CRUSH);
+    CHECK_REL(p.k, 1e5, 1e-6);
+    CHECK_REL(p.unload_k, 4e5, 1e-6);
+    CHECK_REL(p.c, 500, 1e-6);
+    /* crush wins even against a softer side; a power-law side enters as its secant at 5 mm */
+    material foam = mat_hc("foam", 1e6, 1.5, 0.4, 0.5);   /* 354 N at 5 mm: softer than 500 N */
+    material_combine(&a, &foam, &p);
+    CHECK(p.law == MATERIAL_CRUSH);
+    double ks = 1e6 * sqrt(0.005);
+    CHECK_REL(p.k, 1 / (1 / 1e5 + 1 / ks), 1e-12);
+    CHECK_REL(p.unload_k, 1 / (1 / 4e5 + 1 / ks), 1e-12);
+    /* two crush sides: k and u in series, the smaller nonzero plateau */
+    material c2 = mat_crush("pillar", 3e5, 6e5, 5000, 0, 0.5), c3 = mat_crush("x", 3e5, 6e5, 0, 0, 0.5);
+    material_combine(&a, &c2, &p);
+    CHECK_REL(p.k, 1 / (1 / 1e5 + 1 / 3e5), 1e-12);
+    CHECK_REL(p.unload_k, 1 / (1 / 4e5 + 1 / 6e5), 1e-12);
+    CHECK_REL(p.f_max, 2000, 0);
+    material_combine(&c3, &c2, &p);
+    CHECK_REL(p.f_max, 5000, 0);
+    material_combine(&c3, &c3, &p);
+    CHECK_NEAR(p.f_max, 0, 0);
+    CHECK_REL(p.unload_k, 3e5, 1e-12);
+    /* u = k on one side with a linear partner: u = k exactly (no rounding below k) */
+    material e1 = mat_crush("e1", 1.7e5, 1.7e5, 0, 0, 0.5);
+    material_combine(&e1, &b, &p);
+    CHECK(p.unload_k >= p.k);
+    /* other laws carry no crush values */
+    material_combine(&b, &g, &p);
+    CHECK(p.unload_k == 0 && p.f_max == 0);
+}
+
+/* Overrides with the crush keys: a crush pair of two linear materials, an override's unload_k
+ * and f_max win, law switched away from crush drops them; and the checks. */
+TEST(material_override_crush) {
+    material m[3] = {mat_lin("trim", 1e5, 600, 0.5), mat_lin("ground", 1e8, 0, 0.5),
+                     mat_crush("roof", 2e5, 1e6, 3e4, 0, 0.5)};
+    material_pair ov[3];
+    memset(ov, 0, sizeof ov);
+    snprintf(ov[0].a, sizeof ov[0].a, "trim");
+    snprintf(ov[0].b, sizeof ov[0].b, "ground");
+    ov[0].set = MATERIAL_SET_LAW | MATERIAL_SET_UNLOAD_K | MATERIAL_SET_F_MAX;
+    ov[0].law = MATERIAL_CRUSH;
+    ov[0].unload_k = 5e5;
+    ov[0].f_max = 1500;
+    snprintf(ov[1].a, sizeof ov[1].a, "roof");
+    snprintf(ov[1].b, sizeof ov[1].b, "ground");
+    ov[1].set = MATERIAL_SET_F_MAX;
+    ov[1].f_max = 0;   /* no plateau for this pair */
+    snprintf(ov[2].a, sizeof ov[2].a, "roof");
+    snprintf(ov[2].b, sizeof ov[2].b, "roof");
+    ov[2].set = MATERIAL_SET_LAW;
+    ov[2].law = MATERIAL_LINEAR;
+    error e = {0};
+    material_table *t = material_table_create(m, 3, ov, 3, &e);
+    if (!t) test_fail(__FILE__, __LINE__, "%s", e.msg);
+    REQUIRE(t);
+    const material_params *p = material_pair_params(t, 0, 1);
+    CHECK(p->law == MATERIAL_CRUSH);
+    CHECK_REL(p->k, 1 / (1 / 1e5 + 1 / 1e8), 1e-12);
+    CHECK_REL(p->unload_k, 5e5, 0);
+    CHECK_REL(p->f_max, 1500, 0);
+    p = material_pair_params(t, 1, 2);
+    CHECK(p->law == MATERIAL_CRUSH);
+    CHECK_NEAR(p->f_max, 0, 0);
+    CHECK_REL(p->unload_k, 1 / (1 / 1e6 + 1 / 1e8), 1e-12);
+    p = material_pair_params(t, 2, 2);
+    CHECK(p->law == MATERIAL_LINEAR && p->unload_k == 0 && p->f_max == 0);
+    CHECK_REL(p->k, 1e5, 1e-12);
+    material_table_free(t);
+
+    /* crush pair of non-crush materials without unload_k */
+    ov[0].set = MATERIAL_SET_LAW;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, ov, 1, &e));
+    CHECK(e.code == EXIT_BAD_INPUT);
+    CHECK_STR_HAS(e.msg, "pairs[0] (trim, ground).unload_k_N_m");
+    CHECK_STR_HAS(e.msg, "none given");
+    /* override k above the combined unloading stiffness */
+    ov[1].set = MATERIAL_SET_K;
+    ov[1].k = 2e6;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, &ov[1], 1, &e));
+    CHECK_STR_HAS(e.msg, "pairs[0] (roof, ground).unload_k_N_m");
+    CHECK_STR_HAS(e.msg, ">= its loading k");
+    /* override unload_k below the pair's k */
+    ov[1].set = MATERIAL_SET_UNLOAD_K;
+    ov[1].unload_k = 1e5;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, &ov[1], 1, &e));
+    CHECK_STR_HAS(e.msg, "unload_k_N_m");
+    /* crush keys on a pair that is not crush */
+    ov[0].set = MATERIAL_SET_F_MAX;
+    ov[0].f_max = 100;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, ov, 1, &e));
+    CHECK_STR_HAS(e.msg, "pairs[0] (trim, ground).f_max_N: only the crush law");
+    ov[0].set = MATERIAL_SET_UNLOAD_K;
+    ov[0].unload_k = 1e6;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, ov, 1, &e));
+    CHECK_STR_HAS(e.msg, "pairs[0] (trim, ground).unload_k_N_m: only the crush law");
+    /* out-of-range crush keys of an override */
+    ov[0].set = MATERIAL_SET_LAW | MATERIAL_SET_UNLOAD_K | MATERIAL_SET_F_MAX;
+    ov[0].law = MATERIAL_CRUSH;
+    ov[0].f_max = -5;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 3, ov, 1, &e));
+    CHECK_STR_HAS(e.msg, "pairs[0] (trim, ground).f_max_N: expected a number in [0, 1e+09], found -5");
+}
+
+/* A crush material's keys are checked, each error naming the key. */
+TEST(material_crush_checks_name_the_key) {
+    material m[2] = {mat_crush("roof", 2e5, 1e6, 3e4, 100, 0.5), mat_lin("skin", 1e5, 600, 0.5)};
+    error e = {0};
+    material_table *t = material_table_create(m, 2, NULL, 0, &e);
+    REQUIRE(t);
+    CHECK(material_get(t, 0)->exponent == 1.0);
+    material_table_free(t);
+
+    m[0].unload_k = 0;
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK(e.code == EXIT_BAD_INPUT);
+    CHECK_STR_HAS(e.msg, "materials.roof.unload_k_N_m: the crush law needs an unloading stiffness");
+    m[0].unload_k = 1e5;   /* below k = 2e5 */
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.roof.unload_k_N_m: the unloading stiffness must be >= the loading k");
+    CHECK_STR_HAS(e.msg, "found 100000");
+    m[0].unload_k = 2e13;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.roof.unload_k_N_m: expected a number in [200000, 1e+12]");
+    m[0].unload_k = 1e6;
+    m[0].f_max = -1;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.roof.f_max_N");
+    m[0].f_max = 3e4;
+    m[0].exponent = 1.5;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.roof.exponent: the crush law has exponent 1");
+    m[0].exponent = 0;
+    m[0].alpha = 0.2;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.roof.alpha_s_per_m");
+    m[0].alpha = 0;
+    /* crush keys on other laws */
+    m[1].f_max = 500;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.skin.f_max_N: only the crush law takes a plateau force, the law is linear");
+    m[1].f_max = 0;
+    m[1].law = MATERIAL_HERTZ;
+    m[1].unload_k = 1e6;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.skin.unload_k_N_m: only the crush law takes an unloading stiffness, the law is hertz");
+    m[1].law = (material_law)7;
+    error_clear(&e);
+    CHECK(!material_table_create(m, 2, NULL, 0, &e));
+    CHECK_STR_HAS(e.msg, "materials.skin.law: expected linear, hertz, hunt_crossley or crush");
+
+    material_law law;
+    CHECK(material_law_parse("crush", &law) && law == MATERIAL_CRUSH);
+    CHECK(strcmp(material_law_name(MATERIAL_CRUSH), "crush") == 0);
+    CHECK(!material_law_parse("Crush", &law));
 }
 
 /* Overrides win field by field; unlisted fields keep the combination; order (a, b) = (b, a). */
@@ -225,7 +429,8 @@ TEST(material_checks_name_the_field) {
 
 /* ---------------------------------------------------------------------------------------------
  * The shipped configs/materials.yaml, read with libyaml in the key mapping the loader uses
- * (materials.<name>.{law,k,exponent,c_Ns_per_m,alpha_s_per_m,mu,source}; pairs[].{a,b,...}).
+ * (materials.<name>.{law,k,exponent,c_Ns_per_m,alpha_s_per_m,mu,unload_k_N_m,f_max_N,source};
+ * pairs[].{a,b,...}).
  * ------------------------------------------------------------------------------------------- */
 
 static const char *yscalar(yaml_document_t *d, yaml_node_t *n) {
@@ -246,7 +451,8 @@ static yaml_node_t *yget(yaml_document_t *d, yaml_node_t *m, const char *key) {
 /* Reads the fields of a material or pair mapping; returns the MATERIAL_SET_* bits found and
  * fails the test on an unknown key or a non-number. */
 static unsigned yfields(yaml_document_t *d, yaml_node_t *m, material_law *law, double *k, double *n,
-                        double *c, double *alpha, double *mu, int *has_source) {
+                        double *c, double *alpha, double *mu, double *unload_k, double *f_max,
+                        int *has_source) {
     unsigned set = 0;
     *has_source = 0;
     for (yaml_node_pair_t *p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top; p++) {
@@ -262,6 +468,8 @@ static unsigned yfields(yaml_document_t *d, yaml_node_t *m, material_law *law, d
         else if (strcmp(key, "c_Ns_per_m") == 0) { CHECK(num); *c = x; set |= MATERIAL_SET_C; }
         else if (strcmp(key, "alpha_s_per_m") == 0) { CHECK(num); *alpha = x; set |= MATERIAL_SET_ALPHA; }
         else if (strcmp(key, "mu") == 0) { CHECK(num); *mu = x; set |= MATERIAL_SET_MU; }
+        else if (strcmp(key, "unload_k_N_m") == 0) { CHECK(num); *unload_k = x; set |= MATERIAL_SET_UNLOAD_K; }
+        else if (strcmp(key, "f_max_N") == 0) { CHECK(num); *f_max = x; set |= MATERIAL_SET_F_MAX; }
         else if (strcmp(key, "source") == 0) *has_source = strlen(val) > 20;
         else if (strcmp(key, "a") != 0 && strcmp(key, "b") != 0)
             test_fail(__FILE__, __LINE__, "unknown key '%s'", key);
@@ -292,7 +500,8 @@ TEST(material_shipped_table_valid) {
         snprintf(m[n].name, sizeof m[n].name, "%s", yscalar(&doc, yaml_document_get_node(&doc, p->key)));
         int src;
         unsigned set = yfields(&doc, yaml_document_get_node(&doc, p->value), &m[n].law, &m[n].k,
-                               &m[n].exponent, &m[n].c, &m[n].alpha, &m[n].mu, &src);
+                               &m[n].exponent, &m[n].c, &m[n].alpha, &m[n].mu, &m[n].unload_k,
+                               &m[n].f_max, &src);
         CHECK((set & (MATERIAL_SET_LAW | MATERIAL_SET_K | MATERIAL_SET_MU)) ==
               (MATERIAL_SET_LAW | MATERIAL_SET_K | MATERIAL_SET_MU));
         if (!src) test_fail(__FILE__, __LINE__, "material %s has no source", m[n].name);
@@ -306,7 +515,7 @@ TEST(material_shipped_table_valid) {
         snprintf(pr[np].b, sizeof pr[np].b, "%s", yscalar(&doc, yget(&doc, pn, "b")));
         int src;
         pr[np].set = yfields(&doc, pn, &pr[np].law, &pr[np].k, &pr[np].exponent, &pr[np].c,
-                             &pr[np].alpha, &pr[np].mu, &src);
+                             &pr[np].alpha, &pr[np].mu, &pr[np].unload_k, &pr[np].f_max, &src);
         if (!src) test_fail(__FILE__, __LINE__, "pair %s-%s has no source", pr[np].a, pr[np].b);
         np++;
     }
