@@ -68,6 +68,11 @@ struct contact_sys {
     int ntouched;
     contact_stats stats;
 
+    /* run state of the crush pairs (material.h): max_crush_pairs entries, ncrush in use, in the
+     * order the pairs first touched */
+    contact_crush *crush;
+    int ncrush;
+
     /* vehicle frame: world = R·local + origin */
     double R[9], origin[3];
 };
@@ -99,7 +104,8 @@ int contact_class_parse(const char *s, contact_class *c) {
 void contact_config_default(contact_config *cfg) {
     *cfg = (contact_config){.max_geoms = 256, .max_contacts = 2048, .max_pairs = 512,
                             .max_per_pair = 8, .raw_per_pair = 64, .merge_tol_m = 0.002,
-                            .depth_floor_m = 1e-4, .approx1 = 1, .share = CONTACT_SHARE_DEEPEST};
+                            .depth_floor_m = 1e-4, .approx1 = 1, .share = CONTACT_SHARE_DEEPEST,
+                            .max_crush_pairs = 256};
 }
 
 void contact_filter_default(contact_filter *f) {
@@ -151,7 +157,8 @@ static int config_check(const contact_config *c, error *e) {
            check_dbl(e, "merge_tol_m", c->merge_tol_m, 0, 0.1) &&
            check_dbl(e, "depth_floor_m", c->depth_floor_m, 1e-9, 1e-2) &&
            check_int(e, "approx1", c->approx1, 0, 1) &&
-           check_int(e, "share", (int)c->share, 0, 1);
+           check_int(e, "share", (int)c->share, 0, 1) &&
+           check_int(e, "max_crush_pairs", c->max_crush_pairs, 1, 1 << 16);
 }
 
 void contact_sys_free(contact_sys *cs) {
@@ -173,6 +180,7 @@ void contact_sys_free(contact_sys *cs) {
     mem_free(cs->gnpairs);
     mem_free(cs->touched);
     mem_free(cs->is_touched);
+    mem_free(cs->crush);
     mem_free(cs);
 }
 
@@ -203,10 +211,11 @@ contact_sys *contact_sys_create(dWorldID world, const material_table *mt, const 
     cs->gnpairs = mem_calloc(ng, sizeof *cs->gnpairs);
     cs->touched = mem_calloc(ng, sizeof *cs->touched);
     cs->is_touched = mem_calloc(ng, 1);
+    cs->crush = mem_calloc((size_t)cfg->max_crush_pairs, sizeof *cs->crush);
     cs->group = dJointGroupCreate(0);
     if (!cs->geoms || !cs->geom_ids || !cs->allowed || !cs->raw || !cs->order || !cs->kept ||
         !cs->cj || !cs->pairs || !cs->gsum || !cs->gweight || !cs->gmean || !cs->gnpairs ||
-        !cs->touched || !cs->is_touched || !cs->group) {
+        !cs->touched || !cs->is_touched || !cs->crush || !cs->group) {
         contact_sys_free(cs);
         error_set(e, EXIT_INTERNAL, "contact: out of memory for %d geoms and %d contacts",
                   cfg->max_geoms, cfg->max_contacts);
@@ -456,6 +465,96 @@ static point_law point_linearise(const material_params *mp, double depth, double
     return pl;
 }
 
+/* ---- crush pairs ---------------------------------------------------------------------------
+ * The crush law (material.h) depends on the pair's history through δ_max, the deepest depth
+ * it has reached: a table of contact_crush entries keyed by the two geom indices (lower first),
+ * filled in the order pairs first touch, never allocated in the step loop. */
+
+/* The state of the pair (ga, gb), created at δ_max = 0 on first use; NULL (counted) when the
+ * table is full. */
+static contact_crush *crush_state(contact_sys *cs, int ga, int gb) {
+    int a = ga < gb ? ga : gb, b = ga < gb ? gb : ga;
+    for (int i = 0; i < cs->ncrush; i++)
+        if (cs->crush[i].geom_a == a && cs->crush[i].geom_b == b) return &cs->crush[i];
+    if (cs->ncrush == cs->cfg.max_crush_pairs) {
+        cs->stats.crush_overflow++;
+        return NULL;
+    }
+    contact_crush *st = &cs->crush[cs->ncrush++];
+    *st = (contact_crush){.geom_a = a, .geom_b = b, .step = cs->stats.total_steps};
+    return st;
+}
+
+/* The loading path F_load(δ) = min(k·δ, f_max) (f_max = 0: k·δ), N. */
+static double crush_load(const material_params *mp, double d) {
+    double f = mp->k * d;
+    return mp->f_max > 0 && f > mp->f_max ? mp->f_max : f;
+}
+
+/* The crush law as ODE's implicit spring for one step, for the whole pair (shares are applied
+ * by the caller): at the pair's deepest depth d (m), approach rate vn = dδ/dt (m/s, from the
+ * bodies' velocities at the deepest point), with δ_max from the pair state (updated here):
+ *   loading (d >= δ_max), below the plateau:  k_t = k,       ODE depth d           (F = k·d)
+ *   loading on the plateau (k·d >= f_max):     k_t = k_floor, ODE depth f_max/k_t   (F = f_max)
+ *   unload/reload (δ_p < d < δ_max):           k_t = u,       ODE depth d − δ_p     (F = u·(d − δ_p))
+ *   d <= δ_p: no force; returns 0 (the caller makes no joints, so no friction or damping).
+ * k_floor = CONTACT_CRUSH_KT_FLOOR·k keeps ODE's CFM = 1/(h·k_t + c) finite with c = 0.
+ * A knee inside the step (the predicted depth d1 = d + h·vn reaches f_max on the loading line,
+ * or passes δ_max on the reload line) replaces k_t by the secant (F_load(d1) − F)/(h·vn), floored
+ * at k_floor, so that ODE's end-of-step force F + k_t·h·vn lands on the loading path instead
+ * of overshooting it by up to k_t·h·vn. The force at the current depth stays exact (k_t·depth = F). */
+static int crush_linearise(contact_sys *cs, int ga, int gb, const material_params *mp, double d,
+                           double vn, point_law *pl) {
+    contact_crush *st = crush_state(cs, ga, gb);
+    double dm = st ? st->delta_max_m : 0, h = cs->h;
+    double kfloor = CONTACT_CRUSH_KT_FLOOR * mp->k;
+    int loading = d >= dm;
+    if (loading) dm = d;
+    double fdm = crush_load(mp, dm), dp = dm - fdm / mp->unload_k;
+    if (dp < 0) dp = 0;
+    if (st && loading) {
+        st->delta_max_m = dm;
+        st->set_m = dp;
+        st->force_max_N = fdm;
+        st->step = cs->stats.total_steps;
+    }
+    double f, kt, depth;
+    if (loading) {
+        f = mp->k * d;
+        kt = mp->k;
+        depth = d;
+        if (mp->f_max > 0 && f >= mp->f_max) {
+            f = mp->f_max;
+            kt = kfloor;
+            depth = f / kt;
+        } else if (mp->f_max > 0 && vn > 0 && mp->k * (d + h * vn) > mp->f_max) {
+            kt = fmax(kfloor, (mp->f_max - f) / (h * vn));
+            depth = f / kt;
+        }
+    } else {
+        if (d <= dp) return 0;
+        f = mp->unload_k * (d - dp);
+        kt = mp->unload_k;
+        depth = d - dp;
+        if (vn > 0 && d + h * vn > dm) {
+            kt = fmax(kfloor, (crush_load(mp, d + h * vn) - f) / (h * vn));
+            depth = f / kt;
+        }
+    }
+    *pl = (point_law){kt, mp->c, depth, f};
+    return 1;
+}
+
+/* Approach rate of the pair at raw point rg (o1's body b1, b2 may be 0): dδ/dt = (v2 − v1)·n,
+ * m/s (ODE's normal: moving body 1 along +n separates). */
+static double approach_rate(dBodyID b1, dBodyID b2, const dContactGeom *rg) {
+    dVector3 v1, v2 = {0, 0, 0, 0};
+    dBodyGetPointVel(b1, rg->pos[0], rg->pos[1], rg->pos[2], v1);
+    if (b2) dBodyGetPointVel(b2, rg->pos[0], rg->pos[1], rg->pos[2], v2);
+    return (v2[0] - v1[0]) * rg->normal[0] + (v2[1] - v1[1]) * rg->normal[1] +
+           (v2[2] - v1[2]) * rg->normal[2];
+}
+
 /* Swaps the two sides of a raw contact (geoms, sides, normal). */
 static void raw_flip(dContactGeom *g) {
     dGeomID t = g->g1;
@@ -475,6 +574,20 @@ static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact
         return;
     }
     int nk = select_points(cs, n);
+    const material_params *mp = material_pair_params(cs->mt, g1->material, g2->material);
+    dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
+    /* crush: the pair law from its state at the deepest point (kept[0]); none within the set */
+    int crush = mp->law == MATERIAL_CRUSH;
+    point_law cpl = {0, 0, 0, 0};
+    if (crush && nk > 0) {
+        dContactGeom *deep = &cs->raw[cs->kept[0]];
+        double vn = approach_rate(b1, b2, deep) * (flipped ? -1.0 : 1.0);
+        if (!crush_linearise(cs, g1->index, g2->index, mp, deep->depth > 0 ? deep->depth : 0, vn,
+                             &cpl)) {
+            cs->stats.crush_unloaded++;
+            return;
+        }
+    }
     int room = cs->cfg.max_contacts - cs->ncj;
     if (nk > room) {
         cs->stats.dropped_pool += nk - room;
@@ -491,11 +604,10 @@ static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact
     pr->first = cs->ncj;
     pr->sum.n = nk;
 
-    const material_params *mp = material_pair_params(cs->mt, g1->material, g2->material);
     double layer = dWorldGetContactSurfaceLayer(cs->world);
-    dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
-    /* shares: equal 1/n, or (deepest) w_j = δ_j + 1 µm over Σw, every point at the deepest δ */
-    int deepest = cs->cfg.share == CONTACT_SHARE_DEEPEST;
+    /* shares: equal 1/n, or (deepest, always for crush) w_j = δ_j + 1 µm over Σw, every point at
+     * the deepest δ */
+    int deepest = crush || cs->cfg.share == CONTACT_SHARE_DEEPEST;
     double dmax = 0, wsum = 0;
     for (int s = 0; s < nk; s++) {
         double d = cs->raw[cs->kept[s]].depth;
@@ -507,7 +619,9 @@ static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact
         if (flipped) raw_flip(rg);
         double dj = rg->depth > 0 ? rg->depth : 0;
         double share = deepest ? (dj + CONTACT_SHARE_W0_M) / wsum : 1.0 / nk;
-        point_law pl = point_linearise(mp, deepest ? dmax : dj, share, cs->cfg.depth_floor_m);
+        point_law pl;
+        if (crush) pl = (point_law){share * cpl.k, share * cpl.c, cpl.depth, share * cpl.force};
+        else pl = point_linearise(mp, deepest ? dmax : dj, share, cs->cfg.depth_floor_m);
         dContact ct;
         memset(&ct, 0, sizeof ct);
         ct.surface.mode = dContactSoftERP | dContactSoftCFM | (cs->cfg.approx1 ? dContactApprox1 : 0);
@@ -595,6 +709,7 @@ int contact_collide(contact_sys *cs, dSpaceID space, double h) {
     contact_stats *st = &cs->stats;
     st->contacts = st->pairs = st->dropped_pool = st->dropped_pairs = 0;
     st->merged = st->capped = st->unregistered = 0;
+    st->crush_unloaded = st->crush_overflow = 0;
     st->max_depth_m = 0;
     st->max_depth_pair = -1;
     collide_space(cs, space);
@@ -602,6 +717,7 @@ int contact_collide(contact_sys *cs, dSpaceID space, double h) {
     st->pairs = cs->npairs;
     st->total_dropped_pool += st->dropped_pool;
     st->total_dropped_pairs += st->dropped_pairs;
+    st->total_crush_overflow += st->crush_overflow;
     st->total_steps++;
     if (cs->ncj > st->peak_contacts) st->peak_contacts = cs->ncj;
     return cs->ncj;
@@ -794,4 +910,31 @@ double contact_force_from(const contact_sys *cs, int i, unsigned kind_mask, doub
     if (f_w) memcpy(f_w, f, sizeof f);
     if (dominant) *dominant = dom;
     return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+}
+
+/* =============================================================================================
+ * Crush state
+ * =========================================================================================== */
+
+int contact_crush_count(const contact_sys *cs) { return cs->ncrush; }
+
+const contact_crush *contact_crush_get(const contact_sys *cs, int i) {
+    return i >= 0 && i < cs->ncrush ? &cs->crush[i] : NULL;
+}
+
+double contact_crush_set(const contact_sys *cs, int geom, double *delta_max) {
+    double set = 0, dm = 0;
+    for (int i = 0; i < cs->ncrush; i++) {
+        const contact_crush *c = &cs->crush[i];
+        if (c->geom_a != geom && c->geom_b != geom) continue;
+        if (c->set_m > set) set = c->set_m;
+        if (c->delta_max_m > dm) dm = c->delta_max_m;
+    }
+    if (delta_max) *delta_max = dm;
+    return set;
+}
+
+void contact_crush_reset(contact_sys *cs) {
+    cs->ncrush = 0;
+    cs->stats.total_crush_overflow = 0;
 }

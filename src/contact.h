@@ -40,6 +40,21 @@
  *     under-state the stiffness the integrator sees by the factor p, so loading would lag by p).
  *     Hunt–Crossley damping is c = 3/2·α·k·δ_j^p (times the share). δ_j is floored at
  *     depth_floor_m for k_t (a point at zero depth still resists approach).
+ *   - Crush (elastic-plastic, material.h) keeps a state per geom pair for the whole run: δ_max,
+ *     the deepest depth the pair has reached (its deepest point's collider depth at the start
+ *     of each step, so the deepest sharing applies to crush pairs whatever `share` says). The
+ *     step's spring: loading below the plateau k_t = k at depth δ (exact); on the plateau
+ *     F = f_max with the tangent floor k_t = CONTACT_CRUSH_KT_FLOOR·k (ODE depth f_max/k_t);
+ *     unloading/reloading k_t = unload_k at depth δ − δ_p. When the predicted depth δ + h·δ'
+ *     crosses a knee (f_max, or δ_max while reloading) within the step, k_t is the secant to the
+ *     loading path there (≥ the floor). With δ ≤ δ_p the pair gets no joints (no normal force,
+ *     friction or damping; counted in contact_stats.crush_unloaded). Accuracy: the force is
+ *     exact at the start of each step; within the step ODE adds (k_t·h + c)·δ', so on the
+ *     plateau the force exceeds f_max by about k_floor·h·δ' + c·δ' (with the knee secant, the
+ *     step reaching the plateau overshoots only by the change of δ' within that step).
+ *     The table holds max_crush_pairs pairs (entries are never removed, contact_crush_reset
+ *     empties it); a crush pair without an entry (table full, counted in crush_overflow) is
+ *     treated as loading every step (no permanent set: a nonlinear elastic spring).
  *   - The world's contact surface layer is added back to the depth given to ODE (the spring acts
  *     from zero depth). dWorldSetContactMaxCorrectingVel caps ERP·depth/h and so the spring force:
  *     leave it at its default (infinity) for the configured stiffness to hold.
@@ -159,7 +174,11 @@ typedef struct contact_config {
     double depth_floor_m;/* floor of δ for the tangent stiffness of power laws, [1e-9, 1e-2] m [1e-4] */
     int approx1;         /* 1: friction bounded by μ·normal force (dContactApprox1) [1] */
     contact_share share; /* sharing of the pair spring among points [CONTACT_SHARE_DEEPEST] */
+    int max_crush_pairs; /* geom pairs whose crush state is kept for the run, [1, 1<<16] [256] */
 } contact_config;
+
+/* Plateau tangent stiffness of the crush law, as a fraction of k (see SOFT CONTACT). */
+#define CONTACT_CRUSH_KT_FLOOR 0.01
 
 /* Per-step counters (reset by contact_collide) and run totals. */
 typedef struct contact_stats {
@@ -172,7 +191,10 @@ typedef struct contact_stats {
     int merged;             /* points merged into a deeper neighbour this step */
     int capped;             /* points beyond max_per_pair this step */
     int unregistered;       /* geom pairs skipped because a geom was not registered */
+    int crush_unloaded;     /* crush pairs touching within their permanent set (no joints) */
+    int crush_overflow;     /* crush pairs without a state this step: crush table full */
     long total_dropped_pool, total_dropped_pairs, total_steps;   /* since creation */
+    long total_crush_overflow;   /* Σ crush_overflow since creation or contact_crush_reset */
     int peak_contacts;      /* largest `contacts` of any step */
 } contact_stats;
 
@@ -205,6 +227,15 @@ typedef struct contact_point {
     double depth_m;         /* penetration depth reported by the collider, m */
     double force_w[3];      /* force on the pair's geom a, world, N */
 } contact_point;
+
+/* The run state of one crush geom pair (law MATERIAL_CRUSH). */
+typedef struct contact_crush {
+    int geom_a, geom_b;     /* contact_geom indices, geom_a < geom_b */
+    double delta_max_m;     /* deepest penetration reached so far, m (collider depth) */
+    double set_m;           /* permanent set δ_p = δ_max − F_load(δ_max)/unload_k, m (>= 0) */
+    double force_max_N;     /* F_load(δ_max): the force at δ_max, N */
+    long step;              /* contact_stats.total_steps when δ_max was reached (0 = first step) */
+} contact_crush;
 
 typedef struct contact_sys contact_sys;   /* opaque */
 
@@ -280,6 +311,17 @@ void contact_segment_sum(const contact_sys *cs, int occupant, int segment, conta
  * contact_force_from(cs, head, 1u << CONTACT_SURFACE, NULL, &surf). */
 double contact_force_from(const contact_sys *cs, int i, unsigned kind_mask, double f_w[3],
                           int *dominant);
+
+/* Crush state (see SOFT CONTACT). contact_crush_set: the largest permanent set δ_p (m) over the
+ * crush pairs involving contact geom `geom` (e.g. an exterior roof surface against the ground),
+ * 0 if none; stores the largest δ_max (m) of those pairs in *delta_max if non-NULL. Valid at any
+ * time (state after the last contact_collide). contact_crush_count / contact_crush_get: every
+ * crush pair that has touched, in order of first contact (NULL if i is out of range).
+ * contact_crush_reset forgets every pair's history (to reuse the system for a new run). */
+double contact_crush_set(const contact_sys *cs, int geom, double *delta_max);
+int contact_crush_count(const contact_sys *cs);
+const contact_crush *contact_crush_get(const contact_sys *cs, int i);
+void contact_crush_reset(contact_sys *cs);
 
 /* The mapping of a spring-damper onto ODE's soft constraint for step h (s):
  * ERP = h·k/(h·k + c), CFM = 1/(h·k + c); k in N/m, c in N·s/m, h·k + c must be > 0. */

@@ -1041,3 +1041,330 @@ TEST(contact_no_alloc_per_step) {
     CHECK(contact_get_stats(r.cs)->contacts == 0 || contact_get_stats(r.cs)->contacts == 5);
     rig_free(&r);
 }
+
+/* =============================================================================================
+ * Crush (elastic-plastic with permanent set)
+ * =========================================================================================== */
+
+/* A rig whose "body" material is crush (k, unload_k u, plateau f_max, damping c, μ 0.5) and
+ * whose "floor" is linear and rigid (1e12 N/m): the pair is crush with k and u in series with
+ * the floor, k·(1 − k/1e12) and u·(1 − u/1e12), i.e. the body's values within 4e-7. */
+static int crush_rig_init(rig *r, double k, double u, double f_max, double c, double gz,
+                          const contact_config *cfg) {
+    memset(r, 0, sizeof *r);
+    dInitODE2(0);
+    dRandSetSeed(12345);
+    r->w = dWorldCreate();
+    dWorldSetGravity(r->w, 0, 0, gz);
+    r->sp = dHashSpaceCreate(0);
+    material m[2];
+    memset(m, 0, sizeof m);
+    snprintf(m[0].name, sizeof m[0].name, "body");
+    m[0].law = MATERIAL_CRUSH;
+    m[0].k = k;
+    m[0].unload_k = u;
+    m[0].f_max = f_max;
+    m[0].c = c;
+    m[0].mu = 0.5;
+    snprintf(m[1].name, sizeof m[1].name, "floor");
+    m[1].law = MATERIAL_LINEAR;
+    m[1].k = 1e12;
+    m[1].mu = 0.5;
+    error e = {0};
+    r->mt = material_table_create(m, 2, NULL, 0, &e);
+    if (!r->mt) { test_fail(__FILE__, __LINE__, "%s", e.msg); return 0; }
+    contact_config def;
+    contact_config_default(&def);
+    r->cs = contact_sys_create(r->w, r->mt, cfg ? cfg : &def, &e);
+    if (!r->cs) { test_fail(__FILE__, __LINE__, "%s", e.msg); return 0; }
+    dGeomID g = dCreatePlane(r->sp, 0, 0, 1, 0);
+    contact_geom d = {.kind = CONTACT_GROUND, .owner = 0, .material = 1};
+    snprintf(d.name, sizeof d.name, "ground");
+    r->ground = contact_add_geom(r->cs, g, &d, &e);
+    return r->ground >= 0;
+}
+
+/* One crush impact, no gravity: the block (bottom initially 0.1 mm above the plane) comes down
+ * at v (m/s) and is stepped until the pair carries no force any more (contacts 0 after contact:
+ * within the permanent set, or clear of the plane). Returns the deepest penetration of the
+ * bottom face seen (m), the peak pair normal force (N) in *fpeak, the exit speed in *v_out. */
+typedef struct crush_hit { double depth_max, f_peak, v_out; int steps; } crush_hit;
+
+static crush_hit crush_impact_q(rig *r, dBodyID b, int gb, double hz, double v, double h, int quick) {
+    crush_hit out = {0, 0, 0, 0};
+    dBodySetLinearVel(b, 0, 0, -v);
+    int touched = 0;
+    for (int i = 0; i < 200000; i++) {
+        if (!rig_step(r, h, quick)) { test_fail(__FILE__, __LINE__, "step failed"); break; }
+        int n = contact_get_stats(r->cs)->contacts;
+        double depth = hz - dBodyGetPosition(b)[2];
+        if (depth > out.depth_max) out.depth_max = depth;
+        const contact_pair_sum *ps = contact_pair_find(r->cs, gb, r->ground);
+        if (ps && ps->normal_N > out.f_peak) out.f_peak = ps->normal_N;
+        touched |= n > 0;
+        out.steps++;
+        if (touched && n == 0) break;
+    }
+    out.v_out = dBodyGetLinearVel(b)[2];
+    return out;
+}
+
+static crush_hit crush_impact(rig *r, dBodyID b, int gb, double hz, double v, double h) {
+    return crush_impact_q(r, b, gb, hz, v, h, 0);
+}
+
+/* A 100 kg block (0.4 × 0.4 × 0.3 m, 4 corner points) hits a rigid plane at v = 2 m/s; crush
+ * k = 1e5 N/m, unload_k u = 4e5 N/m, no plateau, c = 0, dWorldStep at h = 0.1 ms. Energy:
+ * ½·k·δ_max² = ½·m·v² gives δ_max = v·√(m/k) = 63.2 mm; unloading along u from k·δ_max returns
+ * (k·δ_max)²/(2u) = ½·m·v²·k/u: rebound v·√(k/u) = 1 m/s, permanent set δ_max·(1 − k/u) =
+ * 47.4 mm, absorbed ½·m·v²·(1 − k/u) = 150 J. Tolerances: implicit Euler removes amplitude at the
+ * rate ζ·ω with ζ = ω·h/2 (ω = √(k/m) = 31.6 rad/s loading, 63.2 unloading): 0.25 % of δ_max and
+ * 0.75 % of the exit speed over the two quarter periods; the contact start and the switch from
+ * loading to unloading fall within a step (v·h = 0.2 mm = 0.3 % of δ_max). δ_max and the set
+ * within 1 %, the exit speed within 1.5 %, the energy within 3 % (≈ 2 × the speed error ×
+ * (k/u)/(1 − k/u) = 1/3). While the block is still inside the plane but above its set, the pair
+ * touches without joints and the block coasts at constant speed. */
+TEST(contact_crush_drop_set_and_rebound) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int gb;
+    dBodyID b = rig_box(&r, m, 0.4, 0.4, 2 * hz, 0, 0, hz + 1e-4, &gb);
+    crush_hit hit = crush_impact(&r, b, gb, hz, v, h);
+    double dmax_exact = v * sqrt(m / k);
+    double dmax_api = 0, set = contact_crush_set(r.cs, gb, &dmax_api);
+    printf("  note: crush drop: depth max %.3f mm (exact %.3f), API delta_max %.3f mm, set %.3f mm "
+           "(exact %.3f), exit %.4f m/s (exact %.4f), peak %.0f N\n", 1e3 * hit.depth_max,
+           1e3 * dmax_exact, 1e3 * dmax_api, 1e3 * set, 1e3 * dmax_exact * (1 - k / u), hit.v_out,
+           v * sqrt(k / u), hit.f_peak);
+    CHECK_REL(hit.depth_max, dmax_exact, 0.01);
+    CHECK_REL(dmax_api, dmax_exact, 0.01);
+    CHECK_REL(set, dmax_exact * (1 - k / u), 0.01);
+    /* the set is δ_max − k·δ_max/u of the recorded δ_max (k and u in series with 1e12) */
+    CHECK_REL(set, dmax_api * (1 - k / u), 1e-5);
+    CHECK_REL(hit.v_out, v * sqrt(k / u), 0.015);
+    CHECK_REL(0.5 * m * (v * v - hit.v_out * hit.v_out), 0.5 * m * v * v * (1 - k / u), 0.03);
+    CHECK_REL(hit.f_peak, k * dmax_exact, 0.015);
+    /* now within the set: touching, no joints, no force (constant speed), state unchanged */
+    double depth0 = hz - dBodyGetPosition(b)[2];
+    CHECK(depth0 > 0.0 && depth0 <= set + 1e-9);
+    for (int i = 0; i < 100; i++) {
+        REQUIRE(rig_step(&r, h, 0));
+        CHECK(contact_get_stats(r.cs)->contacts == 0);
+        CHECK(contact_get_stats(r.cs)->crush_unloaded == 1);
+        CHECK(contact_pair_find(r.cs, gb, r.ground) == NULL);
+    }
+    CHECK_NEAR(dBodyGetLinearVel(b)[2], hit.v_out, 1e-12);
+    double dm2 = 0;
+    CHECK_NEAR(contact_crush_set(r.cs, gb, &dm2), set, 0);
+    CHECK_NEAR(dm2, dmax_api, 0);
+    /* the ground's pairs report the same; a geom in no crush pair reports 0 */
+    CHECK_NEAR(contact_crush_set(r.cs, r.ground, NULL), set, 0);
+    CHECK(contact_crush_count(r.cs) == 1);
+    const contact_crush *st = contact_crush_get(r.cs, 0);
+    REQUIRE(st);
+    CHECK(st->geom_a == (gb < r.ground ? gb : r.ground) && st->geom_b == (gb < r.ground ? r.ground : gb));
+    CHECK_REL(st->force_max_N, k * dmax_api, 1e-6);
+    CHECK(contact_crush_get(r.cs, 1) == NULL);
+    rig_free(&r);
+}
+
+/* The same block at 2 m/s with a plateau f_max = 2 kN (k·δ would reach 6.3 kN): elastic to
+ * δ_y = f_max/k = 20 mm (20 J), then the remaining 180 J on the plateau: δ_max = δ_y +
+ * (½·m·v² − ½·f_max·δ_y)/f_max = 110 mm; permanent set δ_max − f_max/u = 105 mm; exit speed
+ * f_max/√(m·u) = 0.316 m/s (the elastic energy f_max²/(2u) = 5 J returned). The pair force never
+ * exceeds f_max by more than 0.5 %: on the plateau ODE adds k_floor·h·δ' = 1e3·1e-4·2 = 0.2 N,
+ * and the knee step's secant aims at f_max (residual: the speed change within a step, 0.1 %).
+ * δ_max and the set within 1 % (the 0.2 mm step at the knee and the contact start), the exit
+ * speed within 2 % (implicit Euler over the unloading quarter period, 0.75 %, and the release
+ * falls within a step). */
+TEST(contact_crush_plateau_caps_force) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, fm = 2000, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, fm, 0, 0.0, NULL));
+    int gb;
+    dBodyID b = rig_box(&r, m, 0.4, 0.4, 2 * hz, 0, 0, hz + 1e-4, &gb);
+    crush_hit hit = crush_impact(&r, b, gb, hz, v, h);
+    double dy = fm / k, dmax_exact = dy + (0.5 * m * v * v - 0.5 * fm * dy) / fm;
+    double dmax_api = 0, set = contact_crush_set(r.cs, gb, &dmax_api);
+    printf("  note: crush plateau: peak %.2f N (f_max %.0f), delta_max %.3f mm (exact %.3f), set "
+           "%.3f mm (exact %.3f), exit %.4f m/s (exact %.4f)\n", hit.f_peak, fm, 1e3 * dmax_api,
+           1e3 * dmax_exact, 1e3 * set, 1e3 * (dmax_exact - fm / u), hit.v_out, fm / sqrt(m * u));
+    CHECK(hit.f_peak <= fm * 1.005);
+    CHECK(hit.f_peak >= fm * 0.995);
+    CHECK_REL(dmax_api, dmax_exact, 0.01);
+    CHECK_REL(hit.depth_max, dmax_exact, 0.01);
+    CHECK_REL(set, dmax_exact - fm / u, 0.01);
+    CHECK_REL(set, dmax_api - fm / u, 1e-5);
+    CHECK_REL(hit.v_out, fm / sqrt(m * u), 0.02);
+    rig_free(&r);
+
+    /* QuickStep (20 iterations, h = 0.5 ms as the cases run): the plateau holds to 2 % */
+    REQUIRE(crush_rig_init(&r, k, u, fm, 0, 0.0, NULL));
+    dWorldSetQuickStepNumIterations(r.w, 20);
+    b = rig_box(&r, m, 0.4, 0.4, 2 * hz, 0, 0, hz + 1e-4, &gb);
+    hit = crush_impact_q(&r, b, gb, hz, v, 5e-4, 1);
+    set = contact_crush_set(r.cs, gb, &dmax_api);
+    printf("  note: crush plateau, QuickStep h 0.5 ms: peak %.2f N, delta_max %.3f mm, set %.3f mm, "
+           "exit %.4f m/s\n", hit.f_peak, 1e3 * dmax_api, 1e3 * set, hit.v_out);
+    CHECK(hit.f_peak <= fm * 1.02);
+    CHECK_REL(dmax_api, dmax_exact, 0.02);
+    rig_free(&r);
+}
+
+/* Hysteresis, no gravity. After the 2 m/s drop of contact_crush_drop_set_and_rebound (δ_max1 =
+ * 63.2 mm, set δ_p = 47.4 mm) the block is sent back while inside its set:
+ *   at 0.5 m/s: contact resumes at δ_p and reloads along u, elastic: the deepest point is
+ *     δ_p + 0.5·√(m/u) = δ_p + 7.9 mm < δ_max1, the exit speed is 0.5 m/s and δ_max, the set
+ *     unchanged (exactly: the state only moves when δ reaches δ_max);
+ *   at 2 m/s: it reloads along u to δ_max1 (using (k·δ_max1)²/(2u) = 50 J of its 200 J), then
+ *     crushes further along k: ½·k·(δ_max2² − δ_max1²) = 150 J, δ_max2 = δ_max1·√(2 − k/u) =
+ *     83.7 mm, exit k·δ_max2/√(m·u) = 1.32 m/s, set δ_max2·(1 − k/u) = 62.7 mm.
+ * Tolerances as in the drop test: 1 % on depths, 0.1 % on the elastic reload (one quarter
+ * period at ω = 63.2 rad/s: 0.5 % in the speed, checked at 1.5 %), 1.5 % on exit speeds. */
+TEST(contact_crush_reload_hysteresis) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int gb;
+    dBodyID b = rig_box(&r, m, 0.4, 0.4, 2 * hz, 0, 0, hz + 1e-4, &gb);
+    crush_hit hit = crush_impact(&r, b, gb, hz, v, h);
+    double dm1 = 0, set1 = contact_crush_set(r.cs, gb, &dm1);
+    REQUIRE(hit.v_out > 0 && set1 > 0.04);
+    /* coast 5 mm further up inside the set, then come back at 0.5 m/s */
+    while (hz - dBodyGetPosition(b)[2] > set1 - 0.005) REQUIRE(rig_step(&r, h, 0));
+    crush_hit small = crush_impact(&r, b, gb, hz, 0.5, h);
+    double dm1b = 0, set1b = contact_crush_set(r.cs, gb, &dm1b);
+    CHECK_REL(small.depth_max, set1 + 0.5 * sqrt(m / u), 0.01);
+    CHECK(small.depth_max < dm1);
+    CHECK_REL(small.v_out, 0.5, 0.015);
+    CHECK_NEAR(dm1b, dm1, 0);
+    CHECK_NEAR(set1b, set1, 0);
+    /* again, now at 2 m/s: reload, then crush further */
+    while (hz - dBodyGetPosition(b)[2] > set1 - 0.005) REQUIRE(rig_step(&r, h, 0));
+    crush_hit big = crush_impact(&r, b, gb, hz, v, h);
+    double dm2 = 0, set2 = contact_crush_set(r.cs, gb, &dm2);
+    double dm1_exact = v * sqrt(m / k), dm2_exact = dm1_exact * sqrt(2 - k / u);
+    printf("  note: crush reload: small hit depth %.3f mm (exact %.3f), exit %.4f; big hit "
+           "delta_max %.3f mm (exact %.3f), exit %.4f m/s (exact %.4f), set %.3f mm (exact %.3f)\n",
+           1e3 * small.depth_max, 1e3 * (set1 + 0.5 * sqrt(m / u)), small.v_out, 1e3 * dm2,
+           1e3 * dm2_exact, big.v_out, k * dm2_exact / sqrt(m * u), 1e3 * set2,
+           1e3 * dm2_exact * (1 - k / u));
+    CHECK_REL(dm2, dm2_exact, 0.01);
+    CHECK_REL(big.depth_max, dm2_exact, 0.01);
+    CHECK_REL(big.v_out, k * dm2_exact / sqrt(m * u), 0.015);
+    CHECK_REL(set2, dm2_exact * (1 - k / u), 0.01);
+    rig_free(&r);
+}
+
+/* Static rest after a crush: a 100 kg block dropped at 2 m/s under gravity with damping
+ * c = 3795 N·s/m (ζ 0.3 on the unloading branch, ω = √(u/m) = 63 rad/s) settles on the
+ * unloading line: depth δ_p + m·g/u = δ_p + 2.45 mm, not the loading line's m·g/k = 9.8 mm. At
+ * rest the implicit spring is exact: within 0.5 % of m·g/u (12 µm) measured from the recorded
+ * set; the pair force m·g within 0.5 %; the set is still δ_max·(1 − k/u) of the recorded δ_max
+ * (damping lowers δ_max itself, so it is not compared with the undamped formula). */
+TEST(contact_crush_rest_on_unloading_branch) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    const double c = 2 * 0.3 * sqrt(u * m);
+    REQUIRE(crush_rig_init(&r, k, u, 0, c, -G, NULL));
+    int gb;
+    dBodyID b = rig_box(&r, m, 0.4, 0.4, 2 * hz, 0, 0, hz + 1e-4, &gb);
+    dBodySetLinearVel(b, 0, 0, -v);
+    double depth = 0, f = 0;
+    int n = 0;
+    for (int i = 0; i < 15000; i++) {
+        REQUIRE(rig_step(&r, h, 0));
+        if (i >= 14000) {
+            depth += hz - dBodyGetPosition(b)[2];
+            f += geom_fz(&r, gb);
+            n++;
+        }
+    }
+    double dm = 0, set = contact_crush_set(r.cs, gb, &dm);
+    printf("  note: crush rest: depth %.3f mm = set %.3f + %.3f mm (m g/u %.3f, m g/k %.3f)\n",
+           1e3 * depth / n, 1e3 * set, 1e3 * (depth / n - set), 1e3 * m * G / u, 1e3 * m * G / k);
+    CHECK_REL(set, dm * (1 - k / u), 1e-5);
+    CHECK(set > 0.02);
+    CHECK_REL(depth / n - set, m * G / u, 0.005);
+    CHECK_REL(f / n, m * G, 0.005);
+    CHECK(fabs(dBodyGetLinearVel(b)[2]) < 1e-4);
+    rig_free(&r);
+}
+
+/* The crush table: full table counted (the pair without state crushes elastically, no set),
+ * reset forgets the history (the block inside its old set is loaded again from δ = 0), bad
+ * capacity named, nothing allocated per step with crush pairs. */
+TEST(contact_crush_table_overflow_reset_no_alloc) {
+    mem_hook_ode();
+    rig r;
+    contact_config cfg;
+    contact_config_default(&cfg);
+    cfg.max_crush_pairs = 1;
+    const double k = 1e5, u = 4e5, h = 1e-4, hz = 0.05;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, &cfg));
+    int g1, g2;
+    dBodyID b1 = rig_box(&r, 10, 0.2, 0.2, 2 * hz, 0, 0, hz - 0.002, &g1);
+    dBodyID b2 = rig_box(&r, 10, 0.2, 0.2, 2 * hz, 1, 0, hz - 0.002, &g2);
+    /* hold both still 2 mm deep: one pair gets the table's entry, the other overflows; count
+     * the allocations of the contact functions after 10 warm-up steps */
+    long allocs = 0;
+    for (int i = 0; i < 50; i++) {
+        dBodySetPosition(b1, 0, 0, hz - 0.002);
+        dBodySetPosition(b2, 1, 0, hz - 0.002);
+        dBodySetLinearVel(b1, 0, 0, 0);
+        dBodySetLinearVel(b2, 0, 0, 0);
+        long a0 = mem_count();
+        contact_collide(r.cs, r.sp, h);
+        long a1 = mem_count();
+        REQUIRE(dWorldStep(r.w, h));
+        long a2 = mem_count();
+        contact_measure(r.cs);
+        contact_clear(r.cs);
+        if (i >= 10) allocs += (a1 - a0) + (mem_count() - a2);
+        CHECK(contact_get_stats(r.cs)->crush_overflow == 1);
+        CHECK(contact_get_stats(r.cs)->contacts == 8);
+    }
+    CHECK(allocs == 0);
+    CHECK(contact_get_stats(r.cs)->total_crush_overflow == 50);
+    CHECK(contact_crush_count(r.cs) == 1);
+    const contact_crush *st = contact_crush_get(r.cs, 0);
+    int kept = st->geom_a == g1 || st->geom_b == g1 ? g1 : g2;
+    int other = kept == g1 ? g2 : g1;
+    CHECK_REL(contact_crush_set(r.cs, kept, NULL), 0.002 * (1 - k / u), 1e-6);
+    CHECK_NEAR(contact_crush_set(r.cs, other, NULL), 0, 0);
+    /* lift the kept block to 1 mm (inside its 1.5 mm set): no joints; after a reset it is
+     * loaded again along k from its current depth */
+    dBodyID bk = kept == g1 ? b1 : b2;
+    const dReal *p = dBodyGetPosition(bk);
+    dBodySetPosition(bk, p[0], p[1], hz - 0.001);
+    dBodySetPosition(kept == g1 ? b2 : b1, kept == g1 ? 1 : 0, 0, hz + 0.01);
+    contact_collide(r.cs, r.sp, h);
+    CHECK(contact_get_stats(r.cs)->contacts == 0 && contact_get_stats(r.cs)->crush_unloaded == 1);
+    contact_clear(r.cs);
+    contact_crush_reset(r.cs);
+    CHECK(contact_crush_count(r.cs) == 0 && contact_get_stats(r.cs)->total_crush_overflow == 0);
+    contact_collide(r.cs, r.sp, h);
+    CHECK(contact_get_stats(r.cs)->contacts == 4);
+    CHECK_NEAR(contact_crush_get(r.cs, 0)->delta_max_m, 0.001, 1e-9);
+    contact_clear(r.cs);
+    rig_free(&r);
+
+    /* the capacity is checked */
+    dInitODE2(0);
+    dWorldID w = dWorldCreate();
+    material mt1;
+    memset(&mt1, 0, sizeof mt1);
+    snprintf(mt1.name, sizeof mt1.name, "x");
+    mt1.k = 1e5;
+    error e = {0};
+    material_table *mt = material_table_create(&mt1, 1, NULL, 0, &e);
+    REQUIRE(mt);
+    contact_config_default(&cfg);
+    cfg.max_crush_pairs = 0;
+    CHECK(!contact_sys_create(w, mt, &cfg, &e));
+    CHECK_STR_HAS(e.msg, "contact.max_crush_pairs");
+    material_table_free(mt);
+    dWorldDestroy(w);
+    dCloseODE();
+}
