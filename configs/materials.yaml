@@ -152,8 +152,27 @@ materials:
       Whole-vehicle roof/pillar crush stiffness for rollover ground contact, derived from FMVSS
       216a (the roof must hold a platen force of 3.0 times the unloaded vehicle weight within
       127 mm of travel): 3.7e5 N/m for a 1600 kg vehicle at the minimum, 4.9e5 N/m at the 4.0
-      ratio of IIHS's top roof rating; 5e5 N/m taken. Elastic here (real crush is plastic).
+      ratio of IIHS's top roof rating; 5e5 N/m taken. Elastic: the body sides, glass and wheels
+      spring back; the roof itself is roof_structure (elastic-plastic).
       c for zeta 0.2 at 1600 kg: estimate. mu as ground.
+
+  roof_structure:
+    law: crush
+    k: 5.0e+5
+    unload_k_N_m: 2.5e+6
+    f_max_N: 45000
+    c_Ns_per_m: 2000
+    mu: 0.5
+    source: >-
+      The roof (panel and rails) of the generated sedan and rig buck, elastic-plastic. Loading k
+      as vehicle_exterior (FMVSS 216a: 3.0 times the unloaded vehicle weight within 127 mm of
+      platen travel, 3.7e5-4.9e5 N/m). f_max 45 kN: the roof strength at a strength-to-weight
+      ratio of 3.0 for the 1528 kg sedan (3.0 x 1528 kg x 9.81 m/s^2), the FMVSS 216a minimum;
+      it is the force of one roof shape, so the panel and a rail loaded together can carry
+      twice that. unload_k 5 k: an elastic springback of a fifth of the peak crush (estimate for
+      sheet-steel roof structures; no test data at hand). c 2000 N s/m: the crush itself
+      dissipates, so the viscous part is only a rate effect, 10 kN (a fifth of f_max) at a 5 m/s
+      impact (estimate). mu as vehicle_exterior.
 
   belt_webbing:
     law: linear
@@ -186,6 +205,14 @@ pairs:
     source: >-
       The Hybrid III head drop is made onto a rigid steel plate: the pair takes the fitted 3.7e6
       N/m itself rather than the series value 3.57e6.
+  - a: roof_structure
+    b: ground
+    k: 5.0e+5
+    unload_k_N_m: 2.5e+6
+    mu: 0.8
+    source: >-
+      The roof_structure values without the rigid ground's series reduction; mu as the
+      vehicle_exterior-ground pair.
   - a: vehicle_exterior
     b: ground
     k: 5.0e+5

@@ -86,7 +86,8 @@ static int surface_read(model *m, const cfg_node *sn, int exterior, error *e) {
 
 /* Reads `law` etc. of a material or pair block into the C fields; returns the MATERIAL_SET_* bits
  * of the keys present. */
-static unsigned material_fields(const cfg_node *n, material_law *law, double *k, double *ex, double *c, double *al, double *mu) {
+static unsigned material_fields(const cfg_node *n, material_law *law, double *k, double *ex, double *c, double *al, double *mu,
+                                double *uk, double *fm) {
     unsigned set = 0;
     const cfg_node *v;
     if ((v = cfg_get(n, "law"))) { material_law_parse(v->str, law); set |= MATERIAL_SET_LAW; }
@@ -95,6 +96,8 @@ static unsigned material_fields(const cfg_node *n, material_law *law, double *k,
     if ((v = cfg_get(n, "c_Ns_per_m"))) { *c = cfg_node_num(v); set |= MATERIAL_SET_C; }
     if ((v = cfg_get(n, "alpha_s_per_m"))) { *al = cfg_node_num(v); set |= MATERIAL_SET_ALPHA; }
     if ((v = cfg_get(n, "mu"))) { *mu = cfg_node_num(v); set |= MATERIAL_SET_MU; }
+    if ((v = cfg_get(n, "unload_k_N_m"))) { *uk = cfg_node_num(v); set |= MATERIAL_SET_UNLOAD_K; }
+    if ((v = cfg_get(n, "f_max_N"))) { *fm = cfg_node_num(v); set |= MATERIAL_SET_F_MAX; }
     return set;
 }
 
@@ -111,13 +114,13 @@ static int materials_build(model *m, error *e) {
         const cfg_node *b = cfg_item(mats, i);
         snprintf(mv[i].name, sizeof mv[i].name, "%s", cfg_key_at(mats, i));
         mv[i].law = MATERIAL_LINEAR;
-        material_fields(b, &mv[i].law, &mv[i].k, &mv[i].exponent, &mv[i].c, &mv[i].alpha, &mv[i].mu);
+        material_fields(b, &mv[i].law, &mv[i].k, &mv[i].exponent, &mv[i].c, &mv[i].alpha, &mv[i].mu, &mv[i].unload_k, &mv[i].f_max);
     }
     for (int i = 0; i < np; i++) {
         const cfg_node *b = cfg_item(pairs, i);
         snprintf(pv[i].a, sizeof pv[i].a, "%s", cfg_str(b, "a"));
         snprintf(pv[i].b, sizeof pv[i].b, "%s", cfg_str(b, "b"));
-        pv[i].set = material_fields(b, &pv[i].law, &pv[i].k, &pv[i].exponent, &pv[i].c, &pv[i].alpha, &pv[i].mu);
+        pv[i].set = material_fields(b, &pv[i].law, &pv[i].k, &pv[i].exponent, &pv[i].c, &pv[i].alpha, &pv[i].mu, &pv[i].unload_k, &pv[i].f_max);
     }
     error me = {0};
     m->materials = material_table_create(mv, n, pv, np, &me);

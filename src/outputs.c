@@ -553,6 +553,24 @@ void outputs_summary(outputs *o, const state *s, json_writer *w) {
         json_key(w, "rest_time_s");
         if (!o->moving_at_end) json_num(w, o->last_moving_t); else json_null(w);
         json_knum(w, "sled_displacement_m", s->sled_x);
+        /* crushable structure (law crush): every geom pair that touched, e.g. a roof shape on
+         * the ground: its deepest penetration, the permanent set it kept, its peak load */
+        if (contact_crush_count(s->cs) > 0) {
+            json_key(w, "crush");
+            json_arr(w);
+            for (int i = 0; i < contact_crush_count(s->cs); i++) {
+                const contact_crush *c = contact_crush_get(s->cs, i);
+                json_obj(w);
+                json_kstr(w, "a", contact_geom_get(s->cs, c->geom_a)->name);
+                json_kstr(w, "b", contact_geom_get(s->cs, c->geom_b)->name);
+                json_knum(w, "max_crush_m", c->delta_max_m);
+                json_knum(w, "permanent_set_m", c->set_m);
+                json_knum(w, "force_at_max_N", c->force_max_N);
+                json_knum(w, "time_s", -m->sim.settle + (double)c->step * m->sim.dt);
+                json_end(w);
+            }
+            json_end(w);
+        }
         if (m->roadbed_material >= 0) {
             const roadbed_state *d = &s->drop;
             json_key(w, "roadbed_drop");

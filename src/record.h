@@ -28,6 +28,10 @@ typedef struct recorder {
 /* Opens path (under its temporary name) and writes the header (comma-separated names).
  * The recorder struct is large (~1.3 MB): allocate it with mem_alloc, not on the stack. */
 int rec_open(recorder *r, const char *path, const char *header, error *e);
+/* Formats v as printf's "%.*f" would, except that a value rounding to zero has no sign and a
+ * non-finite one is "nan"; fast (no printf) for |v|·10^decimals < 2^32, decimals <= 9. Writes
+ * at most room bytes with the terminating 0; returns the length (as snprintf). */
+int rec_format_num(char *out, int room, double v, int decimals);
 /* Appends one value to the current row with `decimals` digits after the point. */
 void rec_num(recorder *r, double v, int decimals);
 /* Appends a text field (must not contain commas or quotes: names). */

@@ -390,8 +390,11 @@ state *sim_create(const model *m, error *e) {
     dWorldSetQuickStepNumIterations(s->world, m->sim.iterations);
     dWorldSetERP(s->world, 0.2);
     dWorldSetCFM(s->world, 1e-9);
-    s->space = dHashSpaceCreate(0);
-    dHashSpaceSetLevels(s->space, -6, 3);
+    /* A simple space: with at most a few hundred geoms, testing every AABB pair (same-body
+     * pairs are rejected first) is about twice as fast as the hash space, which rebuilds its
+     * cell table on every call (rollover: 25 vs 48 µs per step). The pair order is the geom
+     * insertion order: deterministic. */
+    s->space = dSimpleSpaceCreate(0);
     /* Nothing allocates in the step loop: the stepper gets a reserve that covers the largest
      * island with every contact (it keeps its arena between steps); the contact system sizes
      * its joint group and feedback pool at creation. */

@@ -645,12 +645,13 @@ static void build_exterior(builder *b) {
     p = add_aabb(b, 1, "body_side_l", X_TRUNK, X_FIREWALL, 0.86, yw, E_FLOOR_Z - E_FLOOR_T,
                  E_BELT_Z, "vehicle_exterior", COL_PAINT, 3);
     add_mirror_lr(b, 1, p);
+    /* the roof crushes (elastic-plastic roof_structure); body, glass and wheels stay elastic */
     p = add_aabb(b, 1, "roof_panel", X_ROOF_REAR, X_ROOF_FRONT, -0.74, 0.74, roof_bot, roof_top,
-                 "vehicle_exterior", COL_PAINT, 3);
+                 "roof_structure", COL_PAINT, 3);
     p->render = 0;   /* drawn as the `roof` surface */
     /* rounded roof edges: capsules along x, entirely outboard of the side-glass plane */
     double e0[3] = {X_ROOF_FRONT, 0.74, roof_top - 0.05}, e1[3] = {X_ROOF_REAR, 0.74, roof_top - 0.05};
-    p = add_capsule(b, 1, "roof_edge_l", e0, e1, 0.05, "vehicle_exterior", COL_PAINT, 3);
+    p = add_capsule(b, 1, "roof_edge_l", e0, e1, 0.05, "roof_structure", COL_PAINT, 3);
     add_mirror_lr(b, 1, p);
     /* windshield and rear-window planes, 10 mm outside the glass */
     double wb[2] = {X_COWL, Z_COWL}, wt[2] = {X_ROOF_FRONT, roof_bot};
