@@ -1,9 +1,9 @@
 # Full vehicle rollover at 48 km/h (after the FMVSS 208 dolly rollover: the vehicle leaves a
 # platform tilted 23 deg sliding sideways at 48 km/h; here it starts at that instant, tilted
 # 23 deg, sliding toward its right side with the roll rate the trip gave it), one M50 driver belted with a
-# three-point belt. Bracing until the first head impact above 2 kN, then unconscious (passive).
+# three-point belt. Bracing until the first head impact above 1 kN, then unconscious (passive).
 name: rollover_48kmh_brace_then_unconscious
-description: "48 km/h dolly-type rollover, M50 driver, Bracing until the first head impact above 2 kN, then unconscious (passive)."
+description: "48 km/h dolly-type rollover, M50 driver, Bracing until the first head impact above 1 kN, then unconscious (passive)."
 sim:
   duration_s: 5.0
   dt_s: 0.0005
@@ -33,7 +33,7 @@ occupants:
     mesh_geoms: head_only
     awareness:
       initial: aware
-      events: [{head_force_above_N: 2000, state: unaware}]
+      events: [{head_force_above_N: 1000, state: unaware}]
     position_m: [0.116, 0.37, -0.39]
     rotation_deg: [0, -20, 0]
     posture: {hip_l: [62, 0, 0], hip_r: [62, 0, 0], knee_l: [10.5], knee_r: [10.5], shoulder_l: [35, 5, 0], shoulder_r: [35, 5, 0], elbow_l: [45], elbow_r: [45]}

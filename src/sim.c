@@ -629,11 +629,20 @@ static int stage_collide(state *s) {
     contact_collide(s->cs, s->space, s->m->sim.dt);
     const contact_stats *st = contact_get_stats(s->cs);
     s->ncontacts = st->contacts;
-    s->penetration = st->max_depth_m;
+    /* penetration beyond what a crushing structure keeps as its permanent set (the roof sits
+     * that deep in the ground by design: it is deformation, not solver error) */
+    s->penetration = 0;
+    int deepest = -1;
+    for (int i = 0; i < contact_pair_count(s->cs); i++) {
+        const contact_pair_sum *ps = contact_pair_get(s->cs, i);
+        double d = ps->max_depth_m, sa = contact_crush_set(s->cs, ps->geom_a, NULL), sb = contact_crush_set(s->cs, ps->geom_b, NULL);
+        d -= sa > sb ? sa : sb;
+        if (d > s->penetration) { s->penetration = d; deepest = i; }
+    }
     if (s->penetration > s->max_penetration) {
         s->max_penetration = s->penetration;
         s->max_penetration_t = s->t;
-        const contact_pair_sum *ps = st->max_depth_pair >= 0 ? contact_pair_get(s->cs, st->max_depth_pair) : NULL;
+        const contact_pair_sum *ps = deepest >= 0 ? contact_pair_get(s->cs, deepest) : NULL;
         if (ps) snprintf(s->max_penetration_pair, sizeof s->max_penetration_pair, "%s / %s",
                          contact_geom_get(s->cs, ps->geom_a)->name, contact_geom_get(s->cs, ps->geom_b)->name);
     }

@@ -212,12 +212,12 @@ TEST(cases_rollover_head_contacts_and_awareness_transitions) {
     REQUIRE(surf);
     CHECK(strstr(surf, "_l") || strstr(surf, "roof"));
     /* the event: every group goes unaware at the first sample where the head force exceeded
-     * 2000 N (awareness sees the previous step's force: within one step, 0.5 ms) */
+     * 1000 N (awareness sees the previous step's force: within one step, 0.5 ms) */
     const json_value *log = jsonread_path(s, "awareness.driver");
     REQUIRE(jsonread_count(log) == 4);
     double te = num(s, "awareness.driver[0].time_s");
     CHECK(strcmp(jsonread_string(jsonread_path(s, "awareness.driver[0].cause")), "head_force") == 0);
-    CHECK(num(s, "awareness.driver[0].value") > 2000);
+    CHECK(num(s, "awareness.driver[0].value") > 1000);
     jsonread_free(s);
     REQUIRE(fixture_run_case("cases/rollover_48kmh_late_brace.yaml", "l", "sim.duration_s=0.5", NULL) == 0);
     s = summary("l");
