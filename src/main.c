@@ -10,6 +10,7 @@
 #include "mesh.h"
 #include "scenario.h"
 #include "vehiclegen.h"
+#include "video.h"
 
 typedef struct command {
     const char *name;
@@ -26,13 +27,14 @@ static const command commands[] = {
     {"vehicle-gen", vehiclegen_cmd, "regenerate the shipped vehicle interior meshes and configs"},
     {"injury", injury_cmd, "HIC15/HIC36, 3 ms clip, Nij from a CSV of measured or simulated channels"},
     {"filter", filter_cmd, "SAE J211 CFC filter of every channel of a CSV"},
+    {"video", video_cmd, "encode a run's PNG frames into an MP4 (needs ffmpeg)"},
 };
 
 static void usage(FILE *f) {
     fprintf(f, "crashbox %s — a crash sandbox for active human occupant models (ODE rigid bodies)\n\n"
                "usage: crashbox COMMAND [options]   (crashbox COMMAND --help for each)\n\n", CRASHBOX_VERSION);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+        fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
     fprintf(f, "\nexit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 writing results failed\n");
 }
 

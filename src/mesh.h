@@ -47,9 +47,10 @@ void mesh_free_all(mesh *arr, int count);
  * yaw about the fixed z (extrinsic x-y-z, as URDF's rpy).
  *
  * Safety: assimp 5.2.5 has known memory bugs in its OBJ, PLY and STL importers, so by default the
- * import runs in a forked child process with limits (address space: what is mapped at the fork
- * plus mem_limit_mib; CPU time and wall clock: timeout_s). The child sends the welded, checked
- * arrays back through a pipe; a crash, a limit or a timeout becomes
+ * import runs in a forked child process with limits (address space: what is mapped when the
+ * import starts plus mem_limit_mib; CPU time and wall clock: timeout_s per import; one child
+ * serves the imports in turn, see mesh_import_server_stop). The child sends the welded, checked
+ * arrays back through a socket; a crash, a limit or a timeout becomes
  *     "FILE: mesh import failed (the importer crashed / timed out)".
  * Call it before starting threads (fork). in_process = 1 imports in this process (fuzzing).
  * Test hook: CRASHBOX_MESH_TEST_CHILD=abort|hang|oom in the environment makes the child abort,
@@ -81,6 +82,12 @@ mesh_load_opts mesh_load_opts_default(void);
  * another format, empty or truncated file, no triangles, a non-finite coordinate, an index out of
  * range, more than MESH_MAX_VERTICES / MESH_MAX_TRIANGLES, importer failure / crash / timeout. */
 int mesh_load(const char *path, const mesh_load_opts *opts, mesh **out, int *count, error *e);
+
+/* Child imports go to one import process, started by the first import and kept for the next
+ * ones (a fresh process per file costs ~60 ms, a warm one ~3 ms). An import that crashes it,
+ * exceeds a limit or times out ends it, and the next import starts a new one. This stops it
+ * (waits up to 5 s for it to exit); call it when the loading is done. Safe to call any time. */
+void mesh_import_server_stop(void);
 
 /* Loads one mesh: the meshes named name (all of them merged, if several carry that name), or all
  * meshes of the file merged if name is NULL. out is filled (caller frees it with mesh_free; its

@@ -15,6 +15,7 @@
 #include "json.h"
 #include "outputs.h"
 #include "mem.h"
+#include "mesh.h"
 #include "model.h"
 #include "outdir.h"
 #include "sim.h"
@@ -79,7 +80,9 @@ static int parse_opts(int argc, char **argv, run_opts *o, const char *usage, err
 static model *load_case(const run_opts *o, error *e) {
     cfg_doc *doc = cfg_load(o->case_path, o->sets, o->nsets, e);
     if (!doc) return NULL;
-    return model_load(doc, o->case_path, e);
+    model *m = model_load(doc, o->case_path, e);
+    mesh_import_server_stop();   /* every mesh is in: no import process during the run */
+    return m;
 }
 
 /* ---- check ---- */

@@ -976,3 +976,40 @@ TEST(mesh_info_cmd_text_and_json) {
     char *a5[] = {(char *)"mesh-info", (char *)p, (char *)"--scale", (char *)"-3"};
     CHECK(run_info(4, a5, out, sizeof out) == 2);
 }
+
+TEST(mesh_import_server_survives_errors_and_recovers_from_crashes) {
+    /* One import process serves the imports in turn: a file the importer rejects leaves it
+     * answering (the stream stays in step: the next good file loads with the right geometry),
+     * a crash ends it and the next import starts a new one, and stopping it is harmless. */
+    mesh m;
+    const double off[3] = {0, 0, 0};
+    gen_box(&m, 1, 2, 3, off);
+    const char *good = tmp_path("good.obj");
+    error e = {0};
+    REQUIRE(mesh_write_obj(&m, good, &e));
+    const char *bad = test_write_file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");   /* index out of range */
+    REQUIRE(bad);
+    for (int round = 0; round < 3; round++) {
+        mesh g;
+        error eb = {0}, eg = {0};
+        CHECK(!mesh_load_one(bad, NULL, NULL, &g, &eb));
+        CHECK(eb.code == EXIT_BAD_INPUT);
+        CHECK(mesh_load_one(good, NULL, NULL, &g, &eg));
+        CHECK(g.nv == m.nv && g.nt == m.nt);
+        double lo[3], hi[3];
+        mesh_bounds(&g, lo, hi);
+        CHECK_NEAR(hi[2] - lo[2], 3, 1e-12);
+        mesh_free(&g);
+        if (round == 0) {   /* crash it */
+            setenv("CRASHBOX_MESH_TEST_CHILD", "abort", 1);
+            error ec = {0};
+            CHECK(!mesh_load_one(good, NULL, NULL, &g, &ec));
+            CHECK_STR_HAS(ec.msg, "the importer crashed");
+            unsetenv("CRASHBOX_MESH_TEST_CHILD");
+        }
+        if (round == 1) mesh_import_server_stop();
+    }
+    mesh_import_server_stop();
+    mesh_import_server_stop();   /* twice: fine */
+    mesh_free(&m);
+}
