@@ -23,6 +23,30 @@ typedef struct contact_joint {
     int pair;              /* index of its pair this step */
 } contact_joint;
 
+/* A crush geom pair of this step waiting for its structure group (second pass of
+ * contact_collide): its selected points in crush_pool[first, first + n), already in joint
+ * orientation (o1 has a body), deepest first. */
+typedef struct crush_pair {
+    dGeomID o1, o2;
+    const contact_geom *g1, *g2;
+    int first, n;
+    double depth;          /* its deepest point's collider depth, m (>= 0) */
+    double vn;             /* approach rate there, m/s (positive approaching) */
+    int next;              /* next pair of the same group this step, -1 */
+} crush_pair;
+
+/* The key of a crush structure group: the structure's body and material, and the other geom G. */
+typedef struct crush_key {
+    dBodyID body;
+    int material, other;
+} crush_key;
+
+/* A structure group of this step: its pairs head → … → tail (crush_pair.next). */
+typedef struct crush_group {
+    crush_key key;
+    int head, tail;
+} crush_group;
+
 /* One geom pair in contact this step: joints [first, first + n). */
 typedef struct contact_pair {
     contact_pair_sum sum;
@@ -68,10 +92,18 @@ struct contact_sys {
     int ntouched;
     contact_stats stats;
 
-    /* run state of the crush pairs (material.h): max_crush_pairs entries, ncrush in use, in the
-     * order the pairs first touched */
+    /* run state of the crush structure groups (material.h, contact.h): max_crush_pairs entries
+     * and their keys, ncrush in use, in the order the groups first touched */
     contact_crush *crush;
+    crush_key *crush_keys;
     int ncrush;
+    /* crush pairs of this step (max_pairs), their points (max_contacts), their groups (max_pairs) */
+    crush_pair *cpairs;
+    int ncpairs;
+    dContactGeom *crush_pool;
+    int ncpool;
+    crush_group *cgroups;
+    int ncgroups;
 
     /* vehicle frame: world = R·local + origin */
     double R[9], origin[3];
@@ -181,6 +213,10 @@ void contact_sys_free(contact_sys *cs) {
     mem_free(cs->touched);
     mem_free(cs->is_touched);
     mem_free(cs->crush);
+    mem_free(cs->crush_keys);
+    mem_free(cs->cpairs);
+    mem_free(cs->crush_pool);
+    mem_free(cs->cgroups);
     mem_free(cs);
 }
 
@@ -212,10 +248,15 @@ contact_sys *contact_sys_create(dWorldID world, const material_table *mt, const 
     cs->touched = mem_calloc(ng, sizeof *cs->touched);
     cs->is_touched = mem_calloc(ng, 1);
     cs->crush = mem_calloc((size_t)cfg->max_crush_pairs, sizeof *cs->crush);
+    cs->crush_keys = mem_calloc((size_t)cfg->max_crush_pairs, sizeof *cs->crush_keys);
+    cs->cpairs = mem_calloc((size_t)cfg->max_pairs, sizeof *cs->cpairs);
+    cs->crush_pool = mem_calloc((size_t)cfg->max_contacts, sizeof *cs->crush_pool);
+    cs->cgroups = mem_calloc((size_t)cfg->max_pairs, sizeof *cs->cgroups);
     cs->group = dJointGroupCreate(0);
     if (!cs->geoms || !cs->geom_ids || !cs->allowed || !cs->raw || !cs->order || !cs->kept ||
         !cs->cj || !cs->pairs || !cs->gsum || !cs->gweight || !cs->gmean || !cs->gnpairs ||
-        !cs->touched || !cs->is_touched || !cs->crush || !cs->group) {
+        !cs->touched || !cs->is_touched || !cs->crush || !cs->crush_keys || !cs->cpairs ||
+        !cs->crush_pool || !cs->cgroups || !cs->group) {
         contact_sys_free(cs);
         error_set(e, EXIT_INTERNAL, "contact: out of memory for %d geoms and %d contacts",
                   cfg->max_geoms, cfg->max_contacts);
@@ -465,24 +506,135 @@ static point_law point_linearise(const material_params *mp, double depth, double
     return pl;
 }
 
-/* ---- crush pairs ---------------------------------------------------------------------------
- * The crush law (material.h) depends on the pair's history through δ_max, the deepest depth
- * it has reached: a table of contact_crush entries keyed by the two geom indices (lower first),
- * filled in the order pairs first touch, never allocated in the step loop. */
+/* ---- shared joint making -------------------------------------------------------------------- */
 
-/* The state of the pair (ga, gb), created at δ_max = 0 on first use; NULL (counted) when the
+/* Opens the record of pair (g1, g2) for its n joints from cs->ncj on: a is the lower kind
+ * (segment first), equal kinds the lower index. */
+static contact_pair *pair_open(contact_sys *cs, const contact_geom *g1, const contact_geom *g2,
+                               int n) {
+    int a_first = g1->kind != g2->kind ? g1->kind < g2->kind : g1->index < g2->index;
+    contact_pair *pr = &cs->pairs[cs->npairs];
+    memset(pr, 0, sizeof *pr);
+    pr->sum.geom_a = a_first ? g1->index : g2->index;
+    pr->sum.geom_b = a_first ? g2->index : g1->index;
+    pr->a_is_body1 = a_first;
+    pr->first = cs->ncj;
+    pr->sum.n = n;
+    return pr;
+}
+
+/* One soft contact joint of the open pair pr between b1 and b2 (b2 may be 0) at rg (joint
+ * orientation) with the point law pl; `layer` is the world's surface layer (added back). */
+static void joint_make(contact_sys *cs, contact_pair *pr, dBodyID b1, dBodyID b2,
+                       const dContactGeom *rg, const point_law *pl, const material_params *mp,
+                       double layer) {
+    dContact ct;
+    memset(&ct, 0, sizeof ct);
+    ct.surface.mode = dContactSoftERP | dContactSoftCFM | (cs->cfg.approx1 ? dContactApprox1 : 0);
+    ct.surface.mu = cs->cfg.approx1 ? mp->mu : mp->mu * pl->force;
+    contact_soft_from_kc(pl->k, pl->c, cs->h, &ct.surface.soft_erp, &ct.surface.soft_cfm);
+    ct.geom = *rg;
+    ct.geom.depth = pl->depth + layer;
+    contact_joint *j = &cs->cj[cs->ncj++];
+    memset(j, 0, sizeof *j);
+    for (int k = 0; k < 3; k++) {
+        j->pos[k] = rg->pos[k];
+        j->normal[k] = rg->normal[k];
+    }
+    j->depth = rg->depth;
+    j->pair = cs->npairs;
+    j->id = dJointCreateContact(cs->world, cs->group, &ct);
+    dJointAttach(j->id, b1, b2);
+    dJointSetFeedback(j->id, &j->fb);
+    if (rg->depth > pr->sum.max_depth_m) pr->sum.max_depth_m = rg->depth;
+}
+
+/* Closes the open pair: the step's deepest pair, the pair count. */
+static void pair_close(contact_sys *cs, const contact_pair *pr) {
+    if (pr->sum.max_depth_m > cs->stats.max_depth_m || cs->stats.max_depth_pair < 0) {
+        cs->stats.max_depth_m = pr->sum.max_depth_m;
+        cs->stats.max_depth_pair = cs->npairs;
+    }
+    cs->npairs++;
+    cs->joints_live = 1;
+}
+
+/* Approach rate of the pair at raw point rg (o1's body b1, b2 may be 0): dδ/dt = (v2 − v1)·n,
+ * m/s (ODE's normal: moving body 1 along +n separates). */
+static double approach_rate(dBodyID b1, dBodyID b2, const dContactGeom *rg) {
+    dVector3 v1, v2 = {0, 0, 0, 0};
+    dBodyGetPointVel(b1, rg->pos[0], rg->pos[1], rg->pos[2], v1);
+    if (b2) dBodyGetPointVel(b2, rg->pos[0], rg->pos[1], rg->pos[2], v2);
+    return (v2[0] - v1[0]) * rg->normal[0] + (v2[1] - v1[1]) * rg->normal[1] +
+           (v2[2] - v1[2]) * rg->normal[2];
+}
+
+/* Swaps the two sides of a raw contact (geoms, sides, normal). */
+static void raw_flip(dContactGeom *g) {
+    dGeomID t = g->g1;
+    g->g1 = g->g2;
+    g->g2 = t;
+    int s = g->side1;
+    g->side1 = g->side2;
+    g->side2 = s;
+    for (int k = 0; k < 3; k++) g->normal[k] = -g->normal[k];
+}
+
+/* ---- crush structure groups ------------------------------------------------------------------
+ * The crush law (material.h) depends on the history through δ_max, and a crushable structure
+ * made of several shapes on one body must crush as ONE spring. Crush pairs are therefore
+ * collected while the space is collided (crush_stash) and resolved after it (crush_resolve):
+ * the step's crush pairs between the shapes of a structure S (one body, one material) and one
+ * other geom G form a group, keyed (S's body, S's material, G's index), which fixes the pair
+ * parameters. The run state is a table of contact_crush entries with the same keys, filled in
+ * the order groups first touch, never allocated in the step loop. */
+
+static int crush_key_eq(const crush_key *a, const crush_key *b) {
+    return a->body == b->body && a->material == b->material && a->other == b->other;
+}
+
+/* The structure side of a crush pair (b1 is a body, b2 may be 0): the side on a body whose own
+ * material law is crush; if both or neither are, the lower geom index of the sides on a body.
+ * Returns 1 for g1's side, 0 for g2's. */
+static int crush_side_is_1(const contact_sys *cs, const contact_geom *g1, const contact_geom *g2,
+                           dBodyID b2) {
+    if (!b2) return 1;
+    int c1 = material_get(cs->mt, g1->material)->law == MATERIAL_CRUSH;
+    int c2 = material_get(cs->mt, g2->material)->law == MATERIAL_CRUSH;
+    if (c1 != c2) return c1;
+    return g1->index < g2->index;
+}
+
+/* The lowest-index registered geom on `body` with material `mat`; their count in *count. */
+static int crush_structure_root(const contact_sys *cs, dBodyID body, int mat, int *count) {
+    int root = -1, n = 0;
+    for (int i = 0; i < cs->ngeoms; i++)
+        if (cs->geoms[i].material == mat && dGeomGetBody(cs->geom_ids[i]) == body) {
+            if (root < 0) root = i;
+            n++;
+        }
+    *count = n;
+    return root;
+}
+
+/* The state of the group `key`, created at δ_max = 0 on first use; NULL (counted) when the
  * table is full. */
-static contact_crush *crush_state(contact_sys *cs, int ga, int gb) {
-    int a = ga < gb ? ga : gb, b = ga < gb ? gb : ga;
+static contact_crush *crush_state(contact_sys *cs, const crush_key *key) {
     for (int i = 0; i < cs->ncrush; i++)
-        if (cs->crush[i].geom_a == a && cs->crush[i].geom_b == b) return &cs->crush[i];
+        if (crush_key_eq(&cs->crush_keys[i], key)) return &cs->crush[i];
     if (cs->ncrush == cs->cfg.max_crush_pairs) {
         cs->stats.crush_overflow++;
         return NULL;
     }
-    contact_crush *st = &cs->crush[cs->ncrush++];
-    *st = (contact_crush){.geom_a = a, .geom_b = b, .step = cs->stats.total_steps};
-    return st;
+    int n, root = crush_structure_root(cs, key->body, key->material, &n);
+    assert(root >= 0 && root != key->other);
+    int i = cs->ncrush++;
+    cs->crush_keys[i] = *key;
+    cs->crush[i] = (contact_crush){.geom_a = root < key->other ? root : key->other,
+                                   .geom_b = root < key->other ? key->other : root,
+                                   .structure = root, .ngeoms = n,
+                                   .step = cs->stats.total_steps};
+    return &cs->crush[i];
 }
 
 /* The loading path F_load(δ) = min(k·δ, f_max) (f_max = 0: k·δ), N. */
@@ -491,9 +643,10 @@ static double crush_load(const material_params *mp, double d) {
     return mp->f_max > 0 && f > mp->f_max ? mp->f_max : f;
 }
 
-/* The crush law as ODE's implicit spring for one step, for the whole pair (shares are applied
- * by the caller): at the pair's deepest depth d (m), approach rate vn = dδ/dt (m/s, from the
- * bodies' velocities at the deepest point), with δ_max from the pair state (updated here):
+/* The crush law as ODE's implicit spring for one step, for the whole group (shares are applied
+ * by the caller): at the group's deepest depth d (m), approach rate vn = dδ/dt (m/s, from the
+ * bodies' velocities at the deepest point), with δ_max from the state st (updated here; NULL:
+ * no state, loading every step):
  *   loading (d >= δ_max), below the plateau:  k_t = k,       ODE depth d           (F = k·d)
  *   loading on the plateau (k·d >= f_max):     k_t = k_floor, ODE depth f_max/k_t   (F = f_max)
  *   unload/reload (δ_p < d < δ_max):           k_t = u,       ODE depth d − δ_p     (F = u·(d − δ_p))
@@ -503,9 +656,8 @@ static double crush_load(const material_params *mp, double d) {
  * or passes δ_max on the reload line) replaces k_t by the secant (F_load(d1) − F)/(h·vn), floored
  * at k_floor, so that ODE's end-of-step force F + k_t·h·vn lands on the loading path instead
  * of overshooting it by up to k_t·h·vn. The force at the current depth stays exact (k_t·depth = F). */
-static int crush_linearise(contact_sys *cs, int ga, int gb, const material_params *mp, double d,
+static int crush_linearise(contact_sys *cs, contact_crush *st, const material_params *mp, double d,
                            double vn, point_law *pl) {
-    contact_crush *st = crush_state(cs, ga, gb);
     double dm = st ? st->delta_max_m : 0, h = cs->h;
     double kfloor = CONTACT_CRUSH_KT_FLOOR * mp->k;
     int loading = d >= dm;
@@ -545,69 +697,135 @@ static int crush_linearise(contact_sys *cs, int ga, int gb, const material_param
     return 1;
 }
 
-/* Approach rate of the pair at raw point rg (o1's body b1, b2 may be 0): dδ/dt = (v2 − v1)·n,
- * m/s (ODE's normal: moving body 1 along +n separates). */
-static double approach_rate(dBodyID b1, dBodyID b2, const dContactGeom *rg) {
-    dVector3 v1, v2 = {0, 0, 0, 0};
-    dBodyGetPointVel(b1, rg->pos[0], rg->pos[1], rg->pos[2], v1);
-    if (b2) dBodyGetPointVel(b2, rg->pos[0], rg->pos[1], rg->pos[2], v2);
-    return (v2[0] - v1[0]) * rg->normal[0] + (v2[1] - v1[1]) * rg->normal[1] +
-           (v2[2] - v1[2]) * rg->normal[2];
-}
-
-/* Swaps the two sides of a raw contact (geoms, sides, normal). */
-static void raw_flip(dContactGeom *g) {
-    dGeomID t = g->g1;
-    g->g1 = g->g2;
-    g->g2 = t;
-    int s = g->side1;
-    g->side1 = g->side2;
-    g->side2 = s;
-    for (int k = 0; k < 3; k++) g->normal[k] = -g->normal[k];
-}
-
-/* Creates the joints of one geom pair from n raw points (o1 has a body). */
-static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact_geom *g1,
-                          const contact_geom *g2, int n, int flipped) {
-    if (cs->npairs == cs->cfg.max_pairs) {
+/* First pass: keeps a crush pair's selected points (n raw points, o1 has a body) in the step's
+ * pool, in joint orientation, with its deepest depth and approach rate, and files it in its
+ * structure group (a new group after the last one, or the tail of its group). */
+static void crush_stash(contact_sys *cs, dGeomID o1, dGeomID o2, const contact_geom *g1,
+                        const contact_geom *g2, int n, int flipped) {
+    if (cs->npairs + cs->ncpairs >= cs->cfg.max_pairs) {
         cs->stats.dropped_pairs++;
         return;
     }
     int nk = select_points(cs, n);
-    const material_params *mp = material_pair_params(cs->mt, g1->material, g2->material);
+    int room = cs->cfg.max_contacts - cs->ncpool;
+    if (nk > room) {
+        cs->stats.dropped_pool += nk - room;
+        nk = room;
+    }
+    if (nk <= 0) return;
     dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
-    /* crush: the pair law from its state at the deepest point (kept[0]); none within the set */
-    int crush = mp->law == MATERIAL_CRUSH;
-    point_law cpl = {0, 0, 0, 0};
-    if (crush && nk > 0) {
-        dContactGeom *deep = &cs->raw[cs->kept[0]];
-        double vn = approach_rate(b1, b2, deep) * (flipped ? -1.0 : 1.0);
-        if (!crush_linearise(cs, g1->index, g2->index, mp, deep->depth > 0 ? deep->depth : 0, vn,
-                             &cpl)) {
+    const dContactGeom *deep = &cs->raw[cs->kept[0]];
+    int p = cs->ncpairs++;
+    cs->cpairs[p] = (crush_pair){.o1 = o1, .o2 = o2, .g1 = g1, .g2 = g2, .first = cs->ncpool,
+                                 .n = nk, .depth = deep->depth > 0 ? deep->depth : 0,
+                                 .vn = approach_rate(b1, b2, deep) * (flipped ? -1.0 : 1.0),
+                                 .next = -1};
+    for (int s = 0; s < nk; s++) {
+        dContactGeom *rg = &cs->crush_pool[cs->ncpool++];
+        *rg = cs->raw[cs->kept[s]];
+        if (flipped) raw_flip(rg);
+    }
+    int s1 = crush_side_is_1(cs, g1, g2, b2);
+    crush_key key = {.body = s1 ? b1 : b2, .material = s1 ? g1->material : g2->material,
+                     .other = s1 ? g2->index : g1->index};
+    int gi = 0;
+    while (gi < cs->ncgroups && !crush_key_eq(&cs->cgroups[gi].key, &key)) gi++;
+    if (gi == cs->ncgroups) {
+        cs->cgroups[cs->ncgroups++] = (crush_group){.key = key, .head = p, .tail = p};
+    } else {
+        cs->cpairs[cs->cgroups[gi].tail].next = p;
+        cs->cgroups[gi].tail = p;
+    }
+}
+
+/* Second pass, groups in the order of their first pair: the crush law once per group at its
+ * deepest point (the first pair's on a tie), then its joints pair by pair. A group within its
+ * permanent set gets none. The points that find room in the pair table and the joint pool
+ * share the group spring as CONTACT_SHARE_DEEPEST does within a pair:
+ *     point j of any pair of the group: k_j = s_j·k_t, c_j = s_j·c, F_j = s_j·F,
+ *     s_j = w_j/Σw over the group, w_j = δ_j + 1 µm, ODE depth the group's (from crush_linearise),
+ * so the group's total force is F(δ_max of the group), however many shapes touch. */
+static void crush_resolve(contact_sys *cs) {
+    double layer = dWorldGetContactSurfaceLayer(cs->world);
+    for (int gi = 0; gi < cs->ncgroups; gi++) {
+        const crush_group *gr = &cs->cgroups[gi];
+        const crush_pair *deep = &cs->cpairs[gr->head];
+        for (int p = deep->next; p >= 0; p = cs->cpairs[p].next)
+            if (cs->cpairs[p].depth > deep->depth) deep = &cs->cpairs[p];
+        const material_params *mp =
+            material_pair_params(cs->mt, deep->g1->material, deep->g2->material);
+        point_law cpl;
+        if (!crush_linearise(cs, crush_state(cs, &gr->key), mp, deep->depth, deep->vn, &cpl)) {
             cs->stats.crush_unloaded++;
-            return;
+            continue;
+        }
+        /* room for each pair (pair table, then joint pool) and the group's Σw */
+        int npairs = cs->npairs, room = cs->cfg.max_contacts - cs->ncj;
+        double wsum = 0;
+        for (int p = gr->head; p >= 0; p = cs->cpairs[p].next) {
+            crush_pair *cp = &cs->cpairs[p];
+            if (npairs == cs->cfg.max_pairs) {
+                cs->stats.dropped_pairs++;
+                cp->n = 0;
+                continue;
+            }
+            if (cp->n > room) {
+                cs->stats.dropped_pool += cp->n - room;
+                cp->n = room;
+            }
+            if (cp->n == 0) continue;
+            npairs++;
+            room -= cp->n;
+            for (int s = 0; s < cp->n; s++) {
+                double d = cs->crush_pool[cp->first + s].depth;
+                wsum += (d > 0 ? d : 0) + CONTACT_SHARE_W0_M;
+            }
+        }
+        /* the joints, every point at the group's spring scaled by its share */
+        for (int p = gr->head; p >= 0; p = cs->cpairs[p].next) {
+            const crush_pair *cp = &cs->cpairs[p];
+            if (cp->n == 0) continue;
+            dBodyID b1 = dGeomGetBody(cp->o1), b2 = dGeomGetBody(cp->o2);
+            contact_pair *pr = pair_open(cs, cp->g1, cp->g2, cp->n);
+            for (int s = 0; s < cp->n; s++) {
+                const dContactGeom *rg = &cs->crush_pool[cp->first + s];
+                double dj = rg->depth > 0 ? rg->depth : 0;
+                double share = (dj + CONTACT_SHARE_W0_M) / wsum;
+                point_law pl = {share * cpl.k, share * cpl.c, cpl.depth, share * cpl.force};
+                joint_make(cs, pr, b1, b2, rg, &pl, mp, layer);
+            }
+            pair_close(cs, pr);
         }
     }
+}
+
+/* ---- other pairs ------------------------------------------------------------------------------ */
+
+/* Creates the joints of one geom pair from n raw points (o1 has a body); crush pairs are only
+ * stashed for crush_resolve. */
+static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact_geom *g1,
+                          const contact_geom *g2, int n, int flipped) {
+    const material_params *mp = material_pair_params(cs->mt, g1->material, g2->material);
+    if (mp->law == MATERIAL_CRUSH) {
+        crush_stash(cs, o1, o2, g1, g2, n, flipped);
+        return;
+    }
+    if (cs->npairs + cs->ncpairs >= cs->cfg.max_pairs) {
+        cs->stats.dropped_pairs++;
+        return;
+    }
+    int nk = select_points(cs, n);
+    dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
     int room = cs->cfg.max_contacts - cs->ncj;
     if (nk > room) {
         cs->stats.dropped_pool += nk - room;
         nk = room;
     }
     if (nk <= 0) return;
-    /* pair record: a is the lower kind (segment first), equal kinds the lower index */
-    int a_first = g1->kind != g2->kind ? g1->kind < g2->kind : g1->index < g2->index;
-    contact_pair *pr = &cs->pairs[cs->npairs];
-    memset(pr, 0, sizeof *pr);
-    pr->sum.geom_a = a_first ? g1->index : g2->index;
-    pr->sum.geom_b = a_first ? g2->index : g1->index;
-    pr->a_is_body1 = a_first;
-    pr->first = cs->ncj;
-    pr->sum.n = nk;
-
+    contact_pair *pr = pair_open(cs, g1, g2, nk);
     double layer = dWorldGetContactSurfaceLayer(cs->world);
-    /* shares: equal 1/n, or (deepest, always for crush) w_j = δ_j + 1 µm over Σw, every point at
-     * the deepest δ */
-    int deepest = crush || cs->cfg.share == CONTACT_SHARE_DEEPEST;
+    /* shares: equal 1/n, or (deepest) w_j = δ_j + 1 µm over Σw, every point at the deepest δ */
+    int deepest = cs->cfg.share == CONTACT_SHARE_DEEPEST;
     double dmax = 0, wsum = 0;
     for (int s = 0; s < nk; s++) {
         double d = cs->raw[cs->kept[s]].depth;
@@ -619,35 +837,10 @@ static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact
         if (flipped) raw_flip(rg);
         double dj = rg->depth > 0 ? rg->depth : 0;
         double share = deepest ? (dj + CONTACT_SHARE_W0_M) / wsum : 1.0 / nk;
-        point_law pl;
-        if (crush) pl = (point_law){share * cpl.k, share * cpl.c, cpl.depth, share * cpl.force};
-        else pl = point_linearise(mp, deepest ? dmax : dj, share, cs->cfg.depth_floor_m);
-        dContact ct;
-        memset(&ct, 0, sizeof ct);
-        ct.surface.mode = dContactSoftERP | dContactSoftCFM | (cs->cfg.approx1 ? dContactApprox1 : 0);
-        ct.surface.mu = cs->cfg.approx1 ? mp->mu : mp->mu * pl.force;
-        contact_soft_from_kc(pl.k, pl.c, cs->h, &ct.surface.soft_erp, &ct.surface.soft_cfm);
-        ct.geom = *rg;
-        ct.geom.depth = pl.depth + layer;
-        contact_joint *j = &cs->cj[cs->ncj++];
-        memset(j, 0, sizeof *j);
-        for (int k = 0; k < 3; k++) {
-            j->pos[k] = rg->pos[k];
-            j->normal[k] = rg->normal[k];
-        }
-        j->depth = rg->depth;
-        j->pair = cs->npairs;
-        j->id = dJointCreateContact(cs->world, cs->group, &ct);
-        dJointAttach(j->id, b1, b2);
-        dJointSetFeedback(j->id, &j->fb);
-        if (rg->depth > pr->sum.max_depth_m) pr->sum.max_depth_m = rg->depth;
+        point_law pl = point_linearise(mp, deepest ? dmax : dj, share, cs->cfg.depth_floor_m);
+        joint_make(cs, pr, b1, b2, rg, &pl, mp, layer);
     }
-    if (pr->sum.max_depth_m > cs->stats.max_depth_m || cs->stats.max_depth_pair < 0) {
-        cs->stats.max_depth_m = pr->sum.max_depth_m;
-        cs->stats.max_depth_pair = cs->npairs;
-    }
-    cs->npairs++;
-    cs->joints_live = 1;
+    pair_close(cs, pr);
 }
 
 /* dSpaceCollide callback: descends spaces, filters, collides, creates joints. */
@@ -705,6 +898,7 @@ int contact_collide(contact_sys *cs, dSpaceID space, double h) {
     cs->h = h;
     cs->ncj = 0;
     cs->npairs = 0;
+    cs->ncpairs = cs->ncpool = cs->ncgroups = 0;
     geom_sums_reset(cs);
     contact_stats *st = &cs->stats;
     st->contacts = st->pairs = st->dropped_pool = st->dropped_pairs = 0;
@@ -712,7 +906,9 @@ int contact_collide(contact_sys *cs, dSpaceID space, double h) {
     st->crush_unloaded = st->crush_overflow = 0;
     st->max_depth_m = 0;
     st->max_depth_pair = -1;
+    /* pass 1: every pair (crush pairs stashed); pass 2: the crush structure groups */
     collide_space(cs, space);
+    crush_resolve(cs);
     st->contacts = cs->ncj;
     st->pairs = cs->npairs;
     st->total_dropped_pool += st->dropped_pool;
@@ -922,13 +1118,20 @@ const contact_crush *contact_crush_get(const contact_sys *cs, int i) {
     return i >= 0 && i < cs->ncrush ? &cs->crush[i] : NULL;
 }
 
+/* A geom belongs to group i when it is the group's G, or on the structure's body with the
+ * structure's material. */
 double contact_crush_set(const contact_sys *cs, int geom, double *delta_max) {
     double set = 0, dm = 0;
-    for (int i = 0; i < cs->ncrush; i++) {
-        const contact_crush *c = &cs->crush[i];
-        if (c->geom_a != geom && c->geom_b != geom) continue;
-        if (c->set_m > set) set = c->set_m;
-        if (c->delta_max_m > dm) dm = c->delta_max_m;
+    if (geom >= 0 && geom < cs->ngeoms) {
+        dBodyID body = dGeomGetBody(cs->geom_ids[geom]);
+        int mat = cs->geoms[geom].material;
+        for (int i = 0; i < cs->ncrush; i++) {
+            const crush_key *k = &cs->crush_keys[i];
+            if (k->other != geom && !(body && k->body == body && k->material == mat)) continue;
+            const contact_crush *c = &cs->crush[i];
+            if (c->set_m > set) set = c->set_m;
+            if (c->delta_max_m > dm) dm = c->delta_max_m;
+        }
     }
     if (delta_max) *delta_max = dm;
     return set;

@@ -40,21 +40,39 @@
  *     under-state the stiffness the integrator sees by the factor p, so loading would lag by p).
  *     Hunt–Crossley damping is c = 3/2·α·k·δ_j^p (times the share). δ_j is floored at
  *     depth_floor_m for k_t (a point at zero depth still resists approach).
- *   - Crush (elastic-plastic, material.h) keeps a state per geom pair for the whole run: δ_max,
- *     the deepest depth the pair has reached (its deepest point's collider depth at the start
- *     of each step, so the deepest sharing applies to crush pairs whatever `share` says). The
- *     step's spring: loading below the plateau k_t = k at depth δ (exact); on the plateau
+ *   - Crush (elastic-plastic, material.h) is evaluated per STRUCTURE GROUP, not per geom pair:
+ *     one crushable structure modelled by several shapes on one rigid body (a roof panel and its
+ *     two rail capsules) must hit with the force of one structure, not one plateau per shape.
+ *     The structure side S of a crush pair is the side on a body whose own material law is
+ *     crush (both or neither: the lower geom index of the sides on a body); G is the other geom.
+ *     In one step all crush pairs with the same (S's body, S's material, G) — hence the same
+ *     resolved parameters — form one group, which is ONE crush contact: its depth δ is the
+ *     deepest point over its pairs, the law below (and its state) is evaluated once for it, and
+ *     its spring and damping are shared among ALL its points as `deepest` shares a pair's (every
+ *     point at δ, share w_j/Σw over the group, whatever `share` says). A structure of one shape
+ *     is a group of one pair: the law is the per-pair law of before. The group keeps its state
+ *     for the whole run under the same key (contact_crush: δ_max, the deepest depth the group
+ *     has reached, its deepest point's collider depth at the start of each step). The step's
+ *     spring: loading below the plateau k_t = k at depth δ (exact); on the plateau
  *     F = f_max with the tangent floor k_t = CONTACT_CRUSH_KT_FLOOR·k (ODE depth f_max/k_t);
  *     unloading/reloading k_t = unload_k at depth δ − δ_p. When the predicted depth δ + h·δ'
  *     crosses a knee (f_max, or δ_max while reloading) within the step, k_t is the secant to the
- *     loading path there (≥ the floor). With δ ≤ δ_p the pair gets no joints (no normal force,
+ *     loading path there (≥ the floor). With δ ≤ δ_p the group gets no joints (no normal force,
  *     friction or damping; counted in contact_stats.crush_unloaded). Accuracy: the force is
  *     exact at the start of each step; within the step ODE adds (k_t·h + c)·δ', so on the
  *     plateau the force exceeds f_max by about k_floor·h·δ' + c·δ' (with the knee secant, the
  *     step reaching the plateau overshoots only by the change of δ' within that step).
- *     The table holds max_crush_pairs pairs (entries are never removed, contact_crush_reset
- *     empties it); a crush pair without an entry (table full, counted in crush_overflow) is
+ *     Crush pairs are collided with the others but their joints are made after all non-crush
+ *     joints of the step (groups in the order of their first pair, pairs in collision order);
+ *     a step without crush pairs is unchanged. contact_pair_sum stays per geom pair (each
+ *     pair's measured share of its group's force).
+ *     The table holds max_crush_pairs groups (entries are never removed, contact_crush_reset
+ *     empties it); a group without an entry (table full, counted in crush_overflow) is
  *     treated as loading every step (no permanent set: a nonlinear elastic spring).
+ *     Limitations: when both sides are crush and on bodies (two crushable structures against
+ *     each other) the structure side is chosen per pair by the lower geom index, so the shapes
+ *     are grouped on one side only, not into one spring; a geom moved to another body leaves
+ *     its groups' states under the old body.
  *   - The world's contact surface layer is added back to the depth given to ODE (the spring acts
  *     from zero depth). dWorldSetContactMaxCorrectingVel caps ERP·depth/h and so the spring force:
  *     leave it at its default (infinity) for the configured stiffness to hold.
@@ -174,7 +192,8 @@ typedef struct contact_config {
     double depth_floor_m;/* floor of δ for the tangent stiffness of power laws, [1e-9, 1e-2] m [1e-4] */
     int approx1;         /* 1: friction bounded by μ·normal force (dContactApprox1) [1] */
     contact_share share; /* sharing of the pair spring among points [CONTACT_SHARE_DEEPEST] */
-    int max_crush_pairs; /* geom pairs whose crush state is kept for the run, [1, 1<<16] [256] */
+    int max_crush_pairs; /* crush structure groups whose state is kept for the run (one per
+                            structure and other geom, e.g. roof–ground), [1, 1<<16] [256] */
 } contact_config;
 
 /* Plateau tangent stiffness of the crush law, as a fraction of k (see SOFT CONTACT). */
@@ -191,8 +210,8 @@ typedef struct contact_stats {
     int merged;             /* points merged into a deeper neighbour this step */
     int capped;             /* points beyond max_per_pair this step */
     int unregistered;       /* geom pairs skipped because a geom was not registered */
-    int crush_unloaded;     /* crush pairs touching within their permanent set (no joints) */
-    int crush_overflow;     /* crush pairs without a state this step: crush table full */
+    int crush_unloaded;     /* crush groups touching within their permanent set (no joints) */
+    int crush_overflow;     /* crush groups without a state this step: crush table full */
     long total_dropped_pool, total_dropped_pairs, total_steps;   /* since creation */
     long total_crush_overflow;   /* Σ crush_overflow since creation or contact_crush_reset */
     int peak_contacts;      /* largest `contacts` of any step */
@@ -228,10 +247,18 @@ typedef struct contact_point {
     double force_w[3];      /* force on the pair's geom a, world, N */
 } contact_point;
 
-/* The run state of one crush geom pair (law MATERIAL_CRUSH). */
+/* The run state of one crush structure group (law MATERIAL_CRUSH; see SOFT CONTACT): the
+ * shapes of one structure (the geoms on one body with one material) against one other geom G. */
 typedef struct contact_crush {
-    int geom_a, geom_b;     /* contact_geom indices, geom_a < geom_b */
-    double delta_max_m;     /* deepest penetration reached so far, m (collider depth) */
+    int geom_a, geom_b;     /* the group's name: its structure root and G, geom_a < geom_b (a
+                               structure of one shape: exactly the geom pair) */
+    int structure;          /* the structure root: the lowest index of the registered geoms on
+                               the structure's body with its material (geom_a or geom_b; G is the
+                               other) */
+    int ngeoms;             /* the structure's registered geoms when the group was created
+                               (1: a single shape) */
+    double delta_max_m;     /* deepest penetration reached so far, m (collider depth of the
+                               group's deepest point) */
     double set_m;           /* permanent set δ_p = δ_max − F_load(δ_max)/unload_k, m (>= 0) */
     double force_max_N;     /* F_load(δ_max): the force at δ_max, N */
     long step;              /* contact_stats.total_steps when δ_max was reached (0 = first step) */
@@ -313,11 +340,13 @@ double contact_force_from(const contact_sys *cs, int i, unsigned kind_mask, doub
                           int *dominant);
 
 /* Crush state (see SOFT CONTACT). contact_crush_set: the largest permanent set δ_p (m) over the
- * crush pairs involving contact geom `geom` (e.g. an exterior roof surface against the ground),
- * 0 if none; stores the largest δ_max (m) of those pairs in *delta_max if non-NULL. Valid at any
- * time (state after the last contact_collide). contact_crush_count / contact_crush_get: every
- * crush pair that has touched, in order of first contact (NULL if i is out of range).
- * contact_crush_reset forgets every pair's history (to reuse the system for a new run). */
+ * crush groups involving contact geom `geom` — as any shape of a group's structure (a geom on
+ * the structure's body with its material, whether or not that shape itself touched) or as its
+ * G (e.g. the ground) — 0 if none or geom is out of range; stores the largest δ_max (m) of those
+ * groups in *delta_max if non-NULL. Valid at any time (state after the last contact_collide).
+ * contact_crush_count / contact_crush_get: every crush group that has touched, in order of
+ * first contact (NULL if i is out of range). contact_crush_reset forgets every group's history
+ * (to reuse the system for a new run). */
 double contact_crush_set(const contact_sys *cs, int geom, double *delta_max);
 int contact_crush_count(const contact_sys *cs);
 const contact_crush *contact_crush_get(const contact_sys *cs, int i);

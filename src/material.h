@@ -18,8 +18,9 @@
  *                     u = unload_k ≥ k in N/m, the unloading/reloading stiffness. The pair keeps
  *                     the permanent set δ_p = δ_max − F_load(δ_max)/u and carries no force
  *                     (neither normal nor friction) while δ <= δ_p. The energy a load-unload
- *                     cycle absorbs is ∫F_load dδ − F_load(δ_max)²/(2u). The pair state δ_max
- *                     lives in contact.c (contact_crush_set).
+ *                     cycle absorbs is ∫F_load dδ − F_load(δ_max)²/(2u). The state δ_max
+ *                     lives in contact.c (contact_crush_set), per structure: the shapes of one
+ *                     body with one crush material against one geom are ONE crush contact.
  * F is the force of the WHOLE contact between two geoms, however many contact points the
  * collider reports (contact.c divides it among them), and F ≥ 0 (no adhesion).
  * These are point-contact (lumped) laws: k is an effective stiffness of the contact as a whole,
