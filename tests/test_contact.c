@@ -1090,6 +1090,31 @@ static int crush_rig_init(rig *r, double k, double u, double f_max, double c, do
  * bottom face seen (m), the peak pair normal force (N) in *fpeak, the exit speed in *v_out. */
 typedef struct crush_hit { double depth_max, f_peak, v_out; int steps; } crush_hit;
 
+/* The same for a structure of ng shapes gs[] on body b: the peak of Σ over the shapes' pairs
+ * with the ground of the normal force. */
+static crush_hit crush_impact_n(rig *r, dBodyID b, const int *gs, int ng, double hz, double v,
+                                double h, int quick) {
+    crush_hit out = {0, 0, 0, 0};
+    dBodySetLinearVel(b, 0, 0, -v);
+    int touched = 0;
+    for (int i = 0; i < 200000; i++) {
+        if (!rig_step(r, h, quick)) { test_fail(__FILE__, __LINE__, "step failed"); break; }
+        int n = contact_get_stats(r->cs)->contacts;
+        double depth = hz - dBodyGetPosition(b)[2], f = 0;
+        if (depth > out.depth_max) out.depth_max = depth;
+        for (int s = 0; s < ng; s++) {
+            const contact_pair_sum *ps = contact_pair_find(r->cs, gs[s], r->ground);
+            if (ps) f += ps->normal_N;
+        }
+        if (f > out.f_peak) out.f_peak = f;
+        touched |= n > 0;
+        out.steps++;
+        if (touched && n == 0) break;
+    }
+    out.v_out = dBodyGetLinearVel(b)[2];
+    return out;
+}
+
 static crush_hit crush_impact_q(rig *r, dBodyID b, int gb, double hz, double v, double h, int quick) {
     crush_hit out = {0, 0, 0, 0};
     dBodySetLinearVel(b, 0, 0, -v);
@@ -1367,4 +1392,196 @@ TEST(contact_crush_table_overflow_reset_no_alloc) {
     material_table_free(mt);
     dWorldDestroy(w);
     dCloseODE();
+}
+
+/* =============================================================================================
+ * Crush structures: several shapes on one body are one crush contact
+ * =========================================================================================== */
+
+/* A body of mass m (inertia of a 0.4 × 0.4 × 2·hz box) at (x, 0, z) carrying ng box shapes of
+ * material "body" (crush), each 0.3 × 0.4 × 2·hz and centred at x offsets spread over ±0.05 m
+ * (ng = 2: −0.05 and +0.05, overlapping by 0.2 m), all bottoms at z − hz. Registered as
+ * exterior geoms; their indices in gs[]. */
+static dBodyID crush_structure(rig *r, double m, int ng, double hz, double x, double z, int *gs) {
+    dBodyID b = dBodyCreate(r->w);
+    dMass ms;
+    dMassSetBoxTotal(&ms, m, 0.4, 0.4, 2 * hz);
+    dBodySetMass(b, &ms);
+    dBodySetPosition(b, x, 0, z);
+    for (int s = 0; s < ng; s++) {
+        dGeomID g = dCreateBox(r->sp, ng > 1 ? 0.3 : 0.4, 0.4, 2 * hz);
+        dGeomSetBody(g, b);
+        if (ng > 1) dGeomSetOffsetPosition(g, -0.05 + 0.1 * s / (ng - 1), 0, 0);
+        contact_geom d = {.kind = CONTACT_EXTERIOR, .owner = s, .material = 0};
+        snprintf(d.name, sizeof d.name, "shape%d", s);
+        error e = {0};
+        gs[s] = contact_add_geom(r->cs, g, &d, &e);
+        if (gs[s] < 0) test_fail(__FILE__, __LINE__, "%s", e.msg);
+    }
+    return b;
+}
+
+/* The drop of contact_crush_drop_set_and_rebound (100 kg, 2 m/s, k = 1e5, u = 4e5 N/m, no
+ * plateau, c = 0, h = 0.1 ms) with the block's bottom made of TWO overlapping crush boxes (8
+ * corner points in two pairs with the ground): one structure, one spring k, so the same closed
+ * form and tolerances: δ_max = v·√(m/k) = 63.2 mm and the set δ_max·(1 − k/u) within 1 %, the
+ * rebound v·√(k/u) = 1 m/s within 1.5 %, the peak of the two pairs' summed normal force k·δ_max
+ * within 1.5 %. Per-pair springs would give 2k: δ_max 44.7 mm, 29 % short. The run also matches
+ * the single box (same ODE: one spring at the same depth, the force split among 8 points
+ * instead of 4) to 1e-3. One group, named (ground, shapes' root), 2 shapes; contact_crush_set
+ * answers for either shape. */
+TEST(contact_crush_two_shapes_drop_as_one) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int g1[1];
+    dBodyID b1 = crush_structure(&r, m, 1, hz, 0, hz + 1e-4, g1);
+    crush_hit one = crush_impact_n(&r, b1, g1, 1, hz, v, h, 0);
+    double dm_one = 0, set_one = contact_crush_set(r.cs, g1[0], &dm_one);
+    rig_free(&r);
+
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int gs[2];
+    dBodyID b = crush_structure(&r, m, 2, hz, 0, hz + 1e-4, gs);
+    crush_hit hit = crush_impact_n(&r, b, gs, 2, hz, v, h, 0);
+    double dmax_exact = v * sqrt(m / k);
+    double dm0 = 0, set0 = contact_crush_set(r.cs, gs[0], &dm0);
+    double dm1 = 0, set1 = contact_crush_set(r.cs, gs[1], &dm1);
+    printf("  note: crush 2 shapes: depth max %.3f mm (1 shape %.3f, exact %.3f), set %.3f mm (1 "
+           "shape %.3f), exit %.4f m/s (1 shape %.4f), peak %.0f N (1 shape %.0f)\n",
+           1e3 * hit.depth_max, 1e3 * one.depth_max, 1e3 * dmax_exact, 1e3 * set0, 1e3 * set_one,
+           hit.v_out, one.v_out, hit.f_peak, one.f_peak);
+    CHECK_REL(hit.depth_max, dmax_exact, 0.01);
+    CHECK_REL(dm0, dmax_exact, 0.01);
+    CHECK_REL(set0, dmax_exact * (1 - k / u), 0.01);
+    CHECK_REL(hit.v_out, v * sqrt(k / u), 0.015);
+    CHECK_REL(hit.f_peak, k * dmax_exact, 0.015);
+    CHECK_REL(hit.depth_max, one.depth_max, 1e-3);
+    CHECK_REL(dm0, dm_one, 1e-3);
+    CHECK_REL(set0, set_one, 1e-3);
+    CHECK_REL(hit.v_out, one.v_out, 1e-3);
+    /* one group for both shapes */
+    CHECK_NEAR(set1, set0, 0);
+    CHECK_NEAR(dm1, dm0, 0);
+    CHECK(contact_crush_count(r.cs) == 1);
+    const contact_crush *st = contact_crush_get(r.cs, 0);
+    REQUIRE(st);
+    CHECK(st->structure == gs[0] && st->ngeoms == 2);
+    CHECK(st->geom_a == r.ground && st->geom_b == gs[0]);
+    CHECK_REL(st->force_max_N, k * dm0, 1e-6);
+    rig_free(&r);
+}
+
+/* Per-pair sums stay per geom pair: a structure of two shapes held 2 mm deep (loading, k) has
+ * two pairs of 4 points each whose normal forces add up to the ONE spring's k·δ = 200 N (the
+ * group's points share it by depth, equal depths: half each), within 1 % (damping of the
+ * one-step motion from rest under no gravity: the implicit step moves the block by
+ * h²·F/m ≈ 2e-8 m). */
+TEST(contact_crush_two_shapes_pairs_share) {
+    rig r;
+    const double k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int gs[2];
+    crush_structure(&r, 100, 2, hz, 0, hz - 0.002, gs);
+    REQUIRE(rig_step(&r, h, 0));
+    const contact_pair_sum *p0 = contact_pair_find(r.cs, gs[0], r.ground);
+    const contact_pair_sum *p1 = contact_pair_find(r.cs, gs[1], r.ground);
+    REQUIRE(p0 && p1);
+    CHECK(p0->n == 4 && p1->n == 4);
+    CHECK(contact_get_stats(r.cs)->pairs == 2 && contact_get_stats(r.cs)->contacts == 8);
+    CHECK_REL(p0->normal_N + p1->normal_N, k * 0.002, 0.01);
+    CHECK_REL(p0->normal_N, p1->normal_N, 0.01);
+    CHECK(contact_crush_count(r.cs) == 1);
+    rig_free(&r);
+}
+
+/* The plateau caps the TOTAL force of the structure: the plateau drop of
+ * contact_crush_plateau_caps_force (f_max = 2 kN) with two shapes; the peak of the two pairs'
+ * summed normal force within 0.5 % of f_max (not 2·f_max), δ_max = 110 mm and the set
+ * δ_max − f_max/u within 1 % (the same tolerances and reasons). */
+TEST(contact_crush_two_shapes_plateau_total) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, fm = 2000, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, fm, 0, 0.0, NULL));
+    int gs[2];
+    dBodyID b = crush_structure(&r, m, 2, hz, 0, hz + 1e-4, gs);
+    crush_hit hit = crush_impact_n(&r, b, gs, 2, hz, v, h, 0);
+    double dy = fm / k, dmax_exact = dy + (0.5 * m * v * v - 0.5 * fm * dy) / fm;
+    double dm = 0, set = contact_crush_set(r.cs, gs[1], &dm);
+    printf("  note: crush 2 shapes plateau: peak %.2f N (f_max %.0f), delta_max %.3f mm (exact "
+           "%.3f), set %.3f mm\n", hit.f_peak, fm, 1e3 * dm, 1e3 * dmax_exact, 1e3 * set);
+    CHECK(hit.f_peak <= fm * 1.005);
+    CHECK(hit.f_peak >= fm * 0.995);
+    CHECK_REL(dm, dmax_exact, 0.01);
+    CHECK_REL(hit.depth_max, dmax_exact, 0.01);
+    CHECK_REL(set, dmax_exact - fm / u, 0.01);
+    CHECK_REL(set, dm - fm / u, 1e-5);
+    rig_free(&r);
+}
+
+/* A structure of two shapes at rest after a crush (contact_crush_rest_on_unloading_branch with
+ * two shapes: 100 kg, 2 m/s, gravity, c = 3795 N·s/m): it sits on ONE unloading line, at
+ * δ_p + m·g/u = δ_p + 2.45 mm (two springs would sit at δ_p + m·g/(2u)); within 0.5 %, and the
+ * two pairs together carry m·g within 0.5 %. */
+TEST(contact_crush_two_shapes_rest) {
+    rig r;
+    const double m = 100, v = 2, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    const double c = 2 * 0.3 * sqrt(u * m);
+    REQUIRE(crush_rig_init(&r, k, u, 0, c, -G, NULL));
+    int gs[2];
+    dBodyID b = crush_structure(&r, m, 2, hz, 0, hz + 1e-4, gs);
+    dBodySetLinearVel(b, 0, 0, -v);
+    double depth = 0, f = 0;
+    int n = 0;
+    for (int i = 0; i < 15000; i++) {
+        REQUIRE(rig_step(&r, h, 0));
+        if (i >= 14000) {
+            depth += hz - dBodyGetPosition(b)[2];
+            f += geom_fz(&r, gs[0]) + geom_fz(&r, gs[1]);
+            n++;
+        }
+    }
+    double dm = 0, set = contact_crush_set(r.cs, gs[0], &dm);
+    printf("  note: crush 2 shapes rest: depth %.3f mm = set %.3f + %.3f mm (m g/u %.3f)\n",
+           1e3 * depth / n, 1e3 * set, 1e3 * (depth / n - set), 1e3 * m * G / u);
+    CHECK_REL(set, dm * (1 - k / u), 1e-5);
+    CHECK(set > 0.02);
+    CHECK_REL(depth / n - set, m * G / u, 0.005);
+    CHECK_REL(f / n, m * G, 0.005);
+    CHECK(contact_crush_count(r.cs) == 1);
+    rig_free(&r);
+}
+
+/* Two bodies, each with one crush shape, on the same ground are two groups with independent
+ * states: dropped at 2 and 1 m/s (no gravity) each keeps its own δ_max = v·√(m/k) (63.2 and
+ * 31.6 mm) and set δ_max·(1 − k/u), within 1 % as in the single drop; the ground reports the
+ * larger. */
+TEST(contact_crush_two_bodies_two_groups) {
+    rig r;
+    const double m = 100, k = 1e5, u = 4e5, h = 1e-4, hz = 0.15;
+    REQUIRE(crush_rig_init(&r, k, u, 0, 0, 0.0, NULL));
+    int ga[1], gb[1];
+    dBodyID a = crush_structure(&r, m, 1, hz, 0, hz + 1e-4, ga);
+    dBodyID b = crush_structure(&r, m, 1, hz, 1, hz + 1e-4, gb);
+    dBodySetLinearVel(a, 0, 0, -2);
+    dBodySetLinearVel(b, 0, 0, -1);
+    /* contact lasts π/2·(1/ω_k + 1/ω_u) = 75 ms; 150 ms covers both rebounds */
+    for (int i = 0; i < 1500; i++) REQUIRE(rig_step(&r, h, 0));
+    CHECK(dBodyGetLinearVel(a)[2] > 0 && dBodyGetLinearVel(b)[2] > 0);
+    double dma = 0, seta = contact_crush_set(r.cs, ga[0], &dma);
+    double dmb = 0, setb = contact_crush_set(r.cs, gb[0], &dmb);
+    printf("  note: crush two bodies: delta_max %.3f / %.3f mm, set %.3f / %.3f mm\n", 1e3 * dma,
+           1e3 * dmb, 1e3 * seta, 1e3 * setb);
+    CHECK_REL(dma, 2 * sqrt(m / k), 0.01);
+    CHECK_REL(dmb, 1 * sqrt(m / k), 0.01);
+    CHECK_REL(seta, dma * (1 - k / u), 1e-5);
+    CHECK_REL(setb, dmb * (1 - k / u), 1e-5);
+    CHECK_NEAR(contact_crush_set(r.cs, r.ground, NULL), seta, 0);
+    CHECK(contact_crush_count(r.cs) == 2);
+    const contact_crush *s0 = contact_crush_get(r.cs, 0), *s1 = contact_crush_get(r.cs, 1);
+    REQUIRE(s0 && s1);
+    CHECK(s0->ngeoms == 1 && s1->ngeoms == 1);
+    CHECK((s0->structure == ga[0] && s1->structure == gb[0]) ||
+          (s0->structure == gb[0] && s1->structure == ga[0]));
+    rig_free(&r);
 }
