@@ -176,6 +176,67 @@ TEST(cases_rig_follows_roll_profile_and_keeps_occupants_seated) {
     jsonread_free(s);
 }
 
+TEST(cases_rig_quasi_static_roll_follows_its_profile_and_hangs_in_the_belts) {
+    /* The slow roll to 180 deg at 15 deg/s (12.25 s in all; the case gives its own pure-roll rate
+     * and angle, so they are set again here): the buck follows the closed-form
+     * profile (0.2 deg, as the pure roll) and comes to rest inverted; the occupants hang in
+     * their belts: 3.25 s after the stop (the unaware, passive neck swings for a few seconds)
+     * the head has come to rest (angular speed below 0.05 rad/s; it swings at 0.2-1 rad/s
+     * during the roll) and each pelvis is within 0.25 m of its seat, as in the pure roll. */
+    REQUIRE(fixture_run_case("cases/rig_pure_roll_unaware.yaml", "qs", "motion.roll.test=quasi_static", "motion.roll.rate_deg_s=-15",
+                             "motion.roll.angle_deg=180", "sim.duration_s=15.5",
+                             "output.frames=false", NULL) == 0);
+    csv_table *v = table("qs", "vehicle.csv");
+    REQUIRE(v);
+    vehicle_model vm = {0};
+    vm.roll_ramp = 0.25;
+    vm.roll_rate = -15 * M_PI / 180;
+    vm.roll_angle = M_PI;
+    const double *t = csv_column(v, "time_s"), *roll = csv_column(v, "roll_deg"), *rate = csv_column(v, "roll_rate_deg_s");
+    double worst = 0, fastest = 0;
+    for (int i = 0; i < v->nrows; i++) {
+        double phi, r;
+        vehicle_rig_roll(&vm, t[i], &phi, &r);
+        double err = fabs(roll[i] - phi * 180 / M_PI);
+        if (err > worst) worst = err;
+        if (fabs(rate[i]) > fastest) fastest = fabs(rate[i]);
+    }
+    fprintf(stderr, "  largest roll-angle error %.4f deg, fastest %.3f deg/s, final roll %.3f deg\n", worst, fastest, roll[v->nrows - 1]);
+    CHECK(worst < 0.2);
+    CHECK(fastest < 15.01);
+    CHECK_NEAR(roll[v->nrows - 1], -180, 0.2);
+    csv_free(v);
+    json_value *s = summary("qs");
+    REQUIRE(s);
+    const char *occ[] = {"leading", "trailing"};
+    for (int i = 0; i < 2; i++) {
+        char pi_[128], pf[128];
+        double d2 = 0;
+        for (int c = 0; c < 3; c++) {
+            snprintf(pi_, sizeof pi_, "results_table.%s.pelvis.initial.position_m[%d]", occ[i], c);
+            snprintf(pf, sizeof pf, "results_table.%s.pelvis.final.position_m[%d]", occ[i], c);
+            double d = num(s, pf) - num(s, pi_);
+            d2 += d * d;
+        }
+        fprintf(stderr, "  %s pelvis moved %.3f m in the vehicle\n", occ[i], sqrt(d2));
+        CHECK(sqrt(d2) < 0.25);
+    }
+    jsonread_free(s);
+    for (int i = 0; i < 2; i++) {
+        char f[64];
+        snprintf(f, sizeof f, "head_%s.csv", occ[i]);
+        csv_table *hd = table("qs", f);
+        REQUIRE(hd);
+        const double *wx = csv_column(hd, "wx_rad_s"), *wy = csv_column(hd, "wy_rad_s"), *wz = csv_column(hd, "wz_rad_s");
+        REQUIRE(wx && wy && wz);
+        int last = hd->nrows - 1;
+        double w_end = sqrt(wx[last] * wx[last] + wy[last] * wy[last] + wz[last] * wz[last]);
+        fprintf(stderr, "  %s head angular speed at the end %.4f rad/s\n", occ[i], w_end);
+        CHECK(w_end < 0.05);
+        csv_free(hd);
+    }
+}
+
 /* Reads head_contact.csv rows: returns the surface with the largest force seen and checks that
  * every row with force names a surface and every row without names "none". */
 static int head_contact_consistent(const char *out, const char *file, char *top, size_t n) {
