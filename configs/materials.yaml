@@ -143,6 +143,15 @@ materials:
       Road, concrete or test floor, treated as rigid like steel. mu estimate: a car body sliding
       on its side or roof on asphalt, or a body on asphalt, is commonly taken at 0.3-0.7.
 
+  roadbed:
+    law: linear
+    k: 1.0e+8
+    c_Ns_per_m: 4000
+    mu: 0.5
+    source: >-
+      The rollover rig's moving road surface (DRoTS roadbed), rigid like ground (estimate; its
+      surface finish is not given in the sources at hand).
+
   vehicle_exterior:
     law: linear
     k: 5.0e+5
@@ -164,7 +173,8 @@ materials:
     c_Ns_per_m: 2000
     mu: 0.5
     source: >-
-      The roof (panel and rails) of the generated sedan and rig buck, elastic-plastic. Loading k
+      The roof (panel and rails) of the generated sedan and rig buck, elastic-plastic against
+      the rig's roadbed (against the free rollover's ground it is elastic: see the pair). Loading k
       as vehicle_exterior (FMVSS 216a: 3.0 times the unloaded vehicle weight within 127 mm of
       platen travel, 3.7e5-4.9e5 N/m). f_max 45 kN: the roof strength at a strength-to-weight
       ratio of 3.0 for the 1528 kg sedan (3.0 x 1528 kg x 9.81 m/s^2), the FMVSS 216a minimum;
@@ -206,13 +216,32 @@ pairs:
       The Hybrid III head drop is made onto a rigid steel plate: the pair takes the fitted 3.7e6
       N/m itself rather than the series value 3.57e6.
   - a: roof_structure
-    b: ground
+    b: roadbed
     k: 5.0e+5
     unload_k_N_m: 2.5e+6
     mu: 0.8
     source: >-
-      The roof_structure values without the rigid ground's series reduction; mu as the
+      The roof_structure values without the rigid roadbed's series reduction; mu as the
       vehicle_exterior-ground pair.
+  - a: roof_structure
+    b: ground
+    law: linear
+    k: 5.0e+5
+    c_Ns_per_m: 10890.9
+    mu: 0.8
+    source: >-
+      Elastic on the free rollover's ground, exactly as vehicle_exterior-ground resolves (k 5e5,
+      c 11000 in series with the ground's 4000, mu 0.8). With the crushing roof
+      the 48 km/h rollover crushes the roof about 0.2 m on its first roof impact; the interior
+      surfaces do not move with the crush (no intrusion model), so the ground plane itself
+      would enter the compartment and strike the occupant's head. Until the roof liner moves
+      with the crush, the free rollover keeps the calibrated elastic roof.
+  - a: vehicle_exterior
+    b: roadbed
+    k: 5.0e+5
+    mu: 0.8
+    source: >-
+      As vehicle_exterior-ground.
   - a: vehicle_exterior
     b: ground
     k: 5.0e+5

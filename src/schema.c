@@ -132,7 +132,7 @@ const cfg_key cfg_keys[] = {
     {"motion.roll", CFG_T_MAP, CFG_NO_AUTO, 0, 0, NULL, NULL, "rig: the roll-angle profile"},
     {"motion.roll.test", CFG_T_ENUM, 0, 0, 0, "pure_roll", "pure_roll|quasi_static|drop_catch|leading_drop|trailing_drop", "rig test mode (DRoTS): pure roll; slow 180 deg roll; upside-down drop and catch; roll with a drop at the leading / trailing side"},
     {"motion.roll.drop_height_m", CFG_T_NUM, 0, 0, 2, "0.15", NULL, "drop tests: free fall before the catch (drop_catch) or before the roof meets the roadbed, m"},
-    {"motion.roll.roadbed_material", CFG_T_STR, 0, 0, 0, "ground", NULL, "leading_drop/trailing_drop: material of the moving roadbed"},
+    {"motion.roll.roadbed_material", CFG_T_STR, 0, 0, 0, "roadbed", NULL, "leading_drop/trailing_drop: material of the moving roadbed"},
     {"motion.roll.roadbed_speed_m_s", CFG_T_NUM, 0, -50, 50, NULL, NULL, "leading_drop/trailing_drop: roadbed speed along world y, m/s (absent: moves with the roof at touchdown, no slip)"},
     {"motion.roll.carriage_kg", CFG_T_NUM, CFG_MIN_EXCL, 0, 10000, "150", NULL, "leading_drop/trailing_drop: mass of the drop carriage that falls with the buck, kg"},
     {"motion.roll.catch_s", CFG_T_NUM, CFG_MIN_EXCL, 0, 1, "0.02", NULL, "drop_catch: duration of the (constant) deceleration that catches the buck, s"},
