@@ -222,7 +222,7 @@ void vehicle_describe(const vehicle_model *v, char *buf, size_t n) {
             if (v->test == RIG_DROP_CATCH)
                 snprintf(buf + k, n - k, "; inverted drop of %.3f m at %.3f s, caught over %.3f s", v->drop_h, v->drop_t0, v->catch_s);
             else
-                snprintf(buf + k, n - k, "; released at %.3f s onto a %s roadbed %.3f m below the roof at %.0f deg (%s, carriage %.0f kg)",
+                snprintf(buf + k, n - k, "; released at %.3f s onto the roadbed (%s) %.3f m below the roof at %.0f deg (%s, carriage %.0f kg)",
                          v->drop_t0, v->roadbed_material, v->drop_h, v->touchdown_angle / ROT_DEG,
                          v->roadbed_speed_given ? "roadbed speed given" : "roadbed moving with the roof", v->carriage_mass);
         }

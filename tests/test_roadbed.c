@@ -165,3 +165,34 @@ TEST(roadbed_case_with_two_occupants_runs_and_reports_the_drop) {
     CHECK_NEAR(ang, -135, 3);
     jsonread_free(v);
 }
+
+TEST(roadbed_drop_settings_that_cannot_work_are_clear_errors) {
+    /* a roll too short to reach the touchdown angle, a release before the ramp ends, no
+     * downward gravity: each names its key */
+    static const struct { const char *roll, *sim, *key; } bad[] = {
+        {"angle_deg: 150, ramp_s: 0.25", "", "angle_deg"},
+        {"angle_deg: 720, ramp_s: 0.9", "", "drop_height_m"},
+        {"angle_deg: 720, ramp_s: 0.25", ", gravity_m_s2: [0, 0, 0]", "test"},
+    };
+    char cwd[1024];
+    REQUIRE(getcwd(cwd, sizeof cwd));
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char text[2048];
+        snprintf(text, sizeof text,
+                 "name: drop\nsim: {duration_s: 1.2, dt_s: 0.0005%s}\nmaterials: %s/configs/materials.yaml\n"
+                 "vehicle: %s/configs/vehicles/drots_rig.yaml\n"
+                 "motion: {mode: rig, roll: {test: leading_drop, rate_deg_s: -270, %s}}\n"
+                 "occupants: []\n", bad[i].sim, cwd, cwd, bad[i].roll);
+        const char *path = test_write_file("bad.yaml", text);
+        error e = {0};
+        cfg_doc *d = cfg_load(path, NULL, 0, &e);
+        if (!d) fprintf(stderr, "  %s\n", e.msg);
+        REQUIRE(d);
+        model *m = model_load(d, path, &e);
+        CHECK(m == NULL);
+        CHECK(e.code == EXIT_BAD_INPUT);
+        CHECK_STR_HAS(e.msg, bad[i].key);
+        CHECK_STR_HAS(e.msg, "bad.yaml");
+        model_free(m);
+    }
+}
