@@ -161,28 +161,9 @@ materials:
       Whole-vehicle roof/pillar crush stiffness for rollover ground contact, derived from FMVSS
       216a (the roof must hold a platen force of 3.0 times the unloaded vehicle weight within
       127 mm of travel): 3.7e5 N/m for a 1600 kg vehicle at the minimum, 4.9e5 N/m at the 4.0
-      ratio of IIHS's top roof rating; 5e5 N/m taken. Elastic: the body sides, glass and wheels
-      spring back; the roof itself is roof_structure (elastic-plastic).
+      ratio of IIHS's top roof rating; 5e5 N/m taken. Elastic. A roof that crushes is the
+      vehicle's roof body on its crush spring (vehicle.roof, src/roof.h), not a contact law.
       c for zeta 0.2 at 1600 kg: estimate. mu as ground.
-
-  roof_structure:
-    law: crush
-    k: 5.0e+5
-    unload_k_N_m: 2.5e+6
-    f_max_N: 45000
-    c_Ns_per_m: 2000
-    mu: 0.5
-    source: >-
-      The roof (panel and rails) of the generated sedan and rig buck, elastic-plastic against
-      the rig's roadbed (against the free rollover's ground it is elastic: see the pair). Loading k
-      as vehicle_exterior (FMVSS 216a: 3.0 times the unloaded vehicle weight within 127 mm of
-      platen travel, 3.7e5-4.9e5 N/m). f_max 45 kN: the roof strength at a strength-to-weight
-      ratio of 3.0 for the 1528 kg sedan (3.0 x 1528 kg x 9.81 m/s^2), the FMVSS 216a minimum;
-      it is the force of one roof shape, so the panel and a rail loaded together can carry
-      twice that. unload_k 5 k: an elastic springback of a fifth of the peak crush (estimate for
-      sheet-steel roof structures; no test data at hand). c 2000 N s/m: the crush itself
-      dissipates, so the viscous part is only a rate effect, 10 kN (a fifth of f_max) at a 5 m/s
-      impact (estimate). mu as vehicle_exterior.
 
   belt_webbing:
     law: linear
@@ -215,33 +196,6 @@ pairs:
     source: >-
       The Hybrid III head drop is made onto a rigid steel plate: the pair takes the fitted 3.7e6
       N/m itself rather than the series value 3.57e6.
-  - a: roof_structure
-    b: roadbed
-    k: 5.0e+5
-    unload_k_N_m: 2.5e+6
-    mu: 0.8
-    source: >-
-      The roof_structure values without the rigid roadbed's series reduction; mu as the
-      vehicle_exterior-ground pair.
-  - a: roof_structure
-    b: ground
-    law: linear
-    k: 5.0e+5
-    c_Ns_per_m: 10890.9
-    mu: 0.8
-    source: >-
-      Elastic on the free rollover's ground, exactly as vehicle_exterior-ground resolves (k 5e5,
-      c 11000 in series with the ground's 4000, mu 0.8). With the crushing roof
-      the 48 km/h rollover crushes the roof about 0.2 m on its first roof impact; the interior
-      surfaces do not move with the crush (no intrusion model), so the ground plane itself
-      would enter the compartment and strike the occupant's head. Until the roof liner moves
-      with the crush, the free rollover keeps the calibrated elastic roof.
-  - a: vehicle_exterior
-    b: roadbed
-    k: 5.0e+5
-    mu: 0.8
-    source: >-
-      As vehicle_exterior-ground.
   - a: vehicle_exterior
     b: ground
     k: 5.0e+5

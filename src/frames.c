@@ -226,8 +226,13 @@ static int draw(frames *f, camera *c, const state *s, const char *label, error *
     for (int i = 0; i < m->nsurf; i++) {
         if (c->surf_mesh[i] < 0) continue;
         /* surfaces are given in the vehicle frame: place them with its pose now */
-        double pos[3], R[9];
-        rot_apply(s->veh_R, m->surf[i].pos, pos);
+        double pos[3], R[9], lp[3] = {m->surf[i].pos[0], m->surf[i].pos[1], m->surf[i].pos[2]};
+        if (m->surf[i].on_roof) {   /* with the roof's crush */
+            double d[3];
+            roof_displacement(s, d);
+            vec_add(lp, d, lp);
+        }
+        rot_apply(s->veh_R, lp, pos);
         vec_add(pos, s->veh_pos, pos);
         rot_mul(s->veh_R, m->surf[i].R, R);
         float col[4] = {m->surf[i].color[0], m->surf[i].color[1], m->surf[i].color[2], m->surf[i].color[3] * f->vehicle_alpha};

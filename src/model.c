@@ -175,6 +175,8 @@ model *model_load(cfg_doc *doc, const char *case_path, error *e) {
     for (int l = 0; l < 3; l++)
         for (int i = 0; i < cfg_len(lists[l]); i++)
             if (!surface_read(m, cfg_item(lists[l], i), l == 2, e)) { model_free(m); return NULL; }
+            else m->surf[m->nsurf - 1].vehicle = l > 0;
+    if (!roof_load(m, root, e)) { model_free(m); return NULL; }
     const cfg_node *occs = cfg_get(root, "occupants");
     for (int k = 0; k < cfg_len(occs); k++) {
         const cfg_node *on = cfg_item(occs, k);

@@ -17,6 +17,7 @@
 #include "material.h"
 #include "mesh.h"
 #include "restraintcfg.h"
+#include "roof.h"
 #include "vehicle.h"
 
 #define MODEL_MAX_OCCUPANTS 4
@@ -112,6 +113,8 @@ typedef struct surface_model {
     mesh surf;              /* SURF_MESH: local coordinates, m; owned */
     mesh render;            /* optional render mesh (drawn instead of the shape), local, m; owned */
     int exterior;           /* 1: the vehicle's outside (touches the ground, not the occupants) */
+    int vehicle;            /* 1: carried by the vehicle (vehicle.surfaces or .exterior) */
+    int on_roof;            /* 1: carried by the crushing roof body (vehicle.roof.shapes, roof.h) */
     char material[32];
     float color[4];
 } surface_model;
@@ -145,6 +148,7 @@ typedef struct model {
     int nsurf;
     surface_model surf[MODEL_MAX_SURFACES];
     vehicle_model veh;      /* the vehicle frame's motion; surfaces are given in that frame */
+    roof_model roof;        /* the crushing roof (roof.on 0: none) */
     int nbelt, ntether;
     belt_model belt[MODEL_MAX_BELTS];
     tether_model tether[MODEL_MAX_TETHERS];

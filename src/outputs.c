@@ -154,6 +154,7 @@ outputs *outputs_open(const model *m, const outdir *od, long n_samples, error *e
                              "sled_x_m,sled_v_m_s,sled_a_g");
         if (m->veh.ground || m->roadbed_material >= 0) hdr(h, REC_LINE_MAX, &n, ",%s%s%s", "ground_force_N,ground_penetration_m", "", "");
         if (m->roadbed_material >= 0) hdr(h, REC_LINE_MAX, &n, ",%s%s%s", "drop_m,roadbed_force_N,roadbed_fz_N", "", "");
+        if (m->roof.on) hdr(h, REC_LINE_MAX, &n, ",%s%s%s", "roof_crush_m,roof_force_N", "", "");
         if (!(o->veh = open_rec(od, "vehicle.csv", h, e))) goto fail;
     }
     /* sample buffers for the injury measures */
@@ -387,6 +388,10 @@ void outputs_sample(outputs *o, const state *s) {
             rec_num(r, s->drop.force_N, 2);
             rec_num(r, s->drop.force_z_N, 2);
         }
+        if (m->roof.on) {
+            rec_num(r, s->roof.crush, 6);
+            rec_num(r, s->roof.force, 2);
+        }
         rec_end_row(r);
         if (fabs(s->roll_rate) > o->max_roll_rate) o->max_roll_rate = fabs(s->roll_rate);
         int moving = vec_norm(s->veh_vel) > 0.2 || fabs(s->roll_rate) > 10 / DEG;
@@ -553,6 +558,16 @@ void outputs_summary(outputs *o, const state *s, json_writer *w) {
         json_key(w, "rest_time_s");
         if (!o->moving_at_end) json_num(w, o->last_moving_t); else json_null(w);
         json_knum(w, "sled_displacement_m", s->sled_x);
+        if (m->roof.on) {
+            json_key(w, "roof");
+            json_obj(w);
+            json_knum(w, "max_crush_m", s->roof.delta_max);
+            json_knum(w, "max_crush_time_s", s->roof.delta_max_t);
+            json_knum(w, "permanent_set_m", s->roof.set);
+            json_knum(w, "peak_force_N", s->roof.peak_force);
+            json_knum(w, "peak_force_time_s", s->roof.peak_force_t);
+            json_end(w);
+        }
         /* crushable structure (law crush): every geom pair that touched, e.g. a roof shape on
          * the ground: its deepest penetration, the permanent set it kept, its peak load */
         if (contact_crush_count(s->cs) > 0) {

@@ -63,9 +63,24 @@ int roadbed_build(state *s, error *e) {
         for (int k = 0; k < 4; k++) { Ro[4 * i + k] = k < 3 ? R[3 * i + k] : 0; R0o[4 * i + k] = k < 3 ? v->R0[3 * i + k] : 0; }
     dBodySetPosition(s->vehicle, p[0], p[1], p[2]);
     dBodySetRotation(s->vehicle, Ro);
+    double rp0[3] = {0, 0, 0};
+    if (s->roof.body) {   /* the roof body turns with the buck */
+        const dReal *q = dBodyGetPosition(s->roof.body);
+        double rq[3], rr[3];
+        for (int k = 0; k < 3; k++) rp0[k] = q[k];
+        vec_sub(rp0, a, rq);
+        rot_apply(Rr, rq, rr);
+        vec_add(rr, a, rr);
+        dBodySetPosition(s->roof.body, rr[0], rr[1], rr[2]);
+        dBodySetRotation(s->roof.body, Ro);
+    }
     d->z_low_td = exterior_low_z(s);
     dBodySetPosition(s->vehicle, c0[0], c0[1], c0[2]);
     dBodySetRotation(s->vehicle, R0o);
+    if (s->roof.body) {
+        dBodySetPosition(s->roof.body, rp0[0], rp0[1], rp0[2]);
+        dBodySetRotation(s->roof.body, R0o);
+    }
     d->bed_top_z = d->z_low_td - v->drop_h;
     /* Roadbed speed: no slip at touchdown. The lowest point lies (z_low − z_axis) below the
      * axis; rolling at φ' its velocity is φ'·(axis × r) with r = (z_low − z_axis)·e_z. */
@@ -172,7 +187,7 @@ void roadbed_measure(state *s) {
         d->touchdown_t = s->t;
         d->touchdown_roll = s->roll;
     }
-    if (d->touched && !d->caught && dBodyGetLinearVel(d->carriage)[2] >= 0) {
+    if (d->touched && !d->caught && (dBodyGetLinearVel(d->carriage)[2] >= 0 || s->t >= d->touchdown_t + s->m->veh.catch_after)) {
         d->caught = 1;
         d->catch_t = s->t;
         d->lo_stop = dJointGetSliderPosition(d->guide);

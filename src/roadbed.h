@@ -16,8 +16,8 @@
  *     that a vehicle rolling over the ground at this roll rate would have under it);
  *   - the roof contact is the exterior material against motion.roll.roadbed_material
  *     (configs/materials.yaml: the exterior's stiffness is the roof crush stiffness);
- *   - the catch: the first time the carriage moves up after touchdown (the rebound), a ratchet
- *     engages. The guide's lower stop follows the carriage up and never lets it fall back, so
+ *   - the catch: the first time the carriage moves up after touchdown (the rebound), or
+ *     motion.roll.catch_after_s after touchdown at the latest, a ratchet engages. The guide's lower stop follows the carriage up and never lets it fall back, so
  *     the buck is held off the roadbed after its roof impact while it goes on rolling.
  * Everything is created in roadbed_build; the step functions allocate nothing.
  */

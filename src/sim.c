@@ -128,7 +128,16 @@ static void build_surface(state *s, int i) {
         g = dCreateTriMesh(s->space, s->surf_tmd[i], NULL, NULL, NULL);
         break;
     }
-    if (sf->shape != SURF_PLANE && s->vehicle) {
+    if (sf->on_roof && s->roof.body) {
+        /* carried by the roof body: offset from its centre, in vehicle axes */
+        dGeomSetBody(g, s->roof.body);
+        double off[3];
+        roof_shape_offset(s->m, i, off);
+        dGeomSetOffsetPosition(g, off[0], off[1], off[2]);
+        dMatrix3 R;
+        to_ode_R(sf->R, R);
+        dGeomSetOffsetRotation(g, R);
+    } else if (sf->shape != SURF_PLANE && s->vehicle) {
         /* carried by the vehicle body: offset from its COM, in vehicle axes */
         dGeomSetBody(g, s->vehicle);
         const double *c = s->m->veh.com;
@@ -305,7 +314,8 @@ static int build_vehicle(state *s, error *e) {
     if (v->mode != MOTION_FIXED) {
         dBodyID b = dBodyCreate(s->world);
         dMass mass;
-        dMassSetParameters(&mass, v->mass, 0, 0, 0, v->inertia[0], v->inertia[1], v->inertia[2], 0, 0, 0);
+        /* without the roof body's mass when the roof crushes (roof.h) */
+        dMassSetParameters(&mass, v->mass - m->roof.mass, 0, 0, 0, v->inertia[0], v->inertia[1], v->inertia[2], 0, 0, 0);
         dBodySetMass(b, &mass);
         double c[3];
         rot_apply(v->R0, v->com, c);
@@ -339,8 +349,8 @@ static void initial_velocities(state *s) {
     double c[3];
     rot_apply(v->R0, v->com, c);
     vec_add(c, v->pos0, c);
-    for (int i = 0; i < s->m->nseg + 1; i++) {
-        dBodyID b = i < s->m->nseg ? s->body[i] : s->vehicle;
+    for (int i = 0; i < s->m->nseg + 2; i++) {
+        dBodyID b = i < s->m->nseg ? s->body[i] : i == s->m->nseg ? s->vehicle : s->roof.body;
         if (!b) continue;
         const dReal *p = dBodyGetPosition(b);
         double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, wr[3];
@@ -409,6 +419,7 @@ state *sim_create(const model *m, error *e) {
     /* Fixed insertion order: segments, then surfaces (determinism). */
     for (int i = 0; i < m->nseg; i++) build_segment(s, i);
     if (!build_vehicle(s, e)) { g_jump = NULL; sim_free(s); return NULL; }
+    roof_build(s);
     for (int i = 0; i < m->nsurf; i++) build_surface(s, i);
     if (!roadbed_build(s, e)) { g_jump = NULL; sim_free(s); return NULL; }
     for (int j = 0; j < m->njoint; j++)
@@ -616,6 +627,11 @@ static int stage_check(state *s) {
         if (an > m->limits.max_angular_speed)
             return diverge(s, "body %s: angular speed %.4g rad/s exceeds limits.max_angular_speed_rad_s = %g", m->seg[i].name, an, m->limits.max_angular_speed);
     }
+    if (s->roof.body) {
+        const dReal *p = dBodyGetPosition(s->roof.body), *v = dBodyGetLinearVel(s->roof.body);
+        for (int k = 0; k < 3; k++)
+            if (!isfinite(p[k]) || !isfinite(v[k])) return diverge(s, "body roof: position or velocity is NaN or infinite");
+    }
     int j;
     double sep = sim_joint_separation(s, &j);
     if (sep > m->limits.max_joint_separation)
@@ -765,6 +781,7 @@ int sim_step(state *s) {
     /* sense joints, joint torques */
     stage_sense_joints(s);
     stage_joint_torques(s);
+    roof_apply(s);   /* the roof structure's crush force */
     t1 = now_s();
     /* restraints: belts and tethers */
     ok = stage_restraints(s);

@@ -22,6 +22,7 @@
 #include "model.h"
 #include "restraint.h"
 #include "roadbed.h"
+#include "roof.h"
 
 #define SIM_MAX_CONTACTS 2048      /* contact points per step (more are dropped and counted) */
 #define SIM_MAX_EXCLUDED 64
@@ -47,6 +48,7 @@ typedef struct state {
     dGeomID ground, curb;                      /* world ground plane and curb (or NULL) */
     restraint_sys *rs;                         /* belts and tethers (or NULL) */
     roadbed_state drop;                        /* the rig's roadbed drop (drop.carriage NULL: none) */
+    roof_state roof;                           /* the crushing roof body (roof.body NULL: none) */
     /* vehicle frame now (world): origin, rotation, velocity, acceleration */
     double veh_pos[3], veh_R[9], veh_vel[3], veh_acc[3], veh_prev_vel[3];
     double roll;                               /* cumulative roll about the vehicle x axis, rad */

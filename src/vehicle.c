@@ -141,6 +141,7 @@ int vehicle_load(vehicle_model *v, const cfg_node *root, error *e) {
             v->roadbed_speed_given = cfg_get(rn, "roadbed_speed_m_s") != NULL;
             if (v->roadbed_speed_given) v->roadbed_speed = cfg_num(rn, "roadbed_speed_m_s");
             v->carriage_mass = cfg_num(rn, "carriage_kg");
+            v->catch_after = cfg_num(rn, "catch_after_s");
             if (v->roll_angle < target + 45 * ROT_DEG)
                 return cfg_error(e, rn, "angle_deg", "a %s needs angle_deg of at least %.0f (found %.0f)",
                                  v->test == RIG_LEADING_DROP ? "leading_drop" : "trailing_drop", target / ROT_DEG + 45, v->roll_angle / ROT_DEG);

@@ -59,6 +59,7 @@ typedef struct vehicle_model {
     int roadbed_speed_given;          /* 0: the roadbed moves with the roof at touchdown (no slip) */
     double roadbed_speed;             /* given speed along world y, m/s */
     double carriage_mass;             /* drop carriage riding on the vertical guide, kg */
+    double catch_after;               /* the catch engages at the rebound or this long after touchdown, s */
     /* ground (free vehicle) */
     int ground;
     double ground_z;

@@ -645,13 +645,12 @@ static void build_exterior(builder *b) {
     p = add_aabb(b, 1, "body_side_l", X_TRUNK, X_FIREWALL, 0.86, yw, E_FLOOR_Z - E_FLOOR_T,
                  E_BELT_Z, "vehicle_exterior", COL_PAINT, 3);
     add_mirror_lr(b, 1, p);
-    /* the roof crushes (elastic-plastic roof_structure); body, glass and wheels stay elastic */
     p = add_aabb(b, 1, "roof_panel", X_ROOF_REAR, X_ROOF_FRONT, -0.74, 0.74, roof_bot, roof_top,
-                 "roof_structure", COL_PAINT, 3);
+                 "vehicle_exterior", COL_PAINT, 3);
     p->render = 0;   /* drawn as the `roof` surface */
     /* rounded roof edges: capsules along x, entirely outboard of the side-glass plane */
     double e0[3] = {X_ROOF_FRONT, 0.74, roof_top - 0.05}, e1[3] = {X_ROOF_REAR, 0.74, roof_top - 0.05};
-    p = add_capsule(b, 1, "roof_edge_l", e0, e1, 0.05, "roof_structure", COL_PAINT, 3);
+    p = add_capsule(b, 1, "roof_edge_l", e0, e1, 0.05, "vehicle_exterior", COL_PAINT, 3);
     add_mirror_lr(b, 1, p);
     /* windshield and rear-window planes, 10 mm outside the glass */
     double wb[2] = {X_COWL, Z_COWL}, wt[2] = {X_ROOF_FRONT, roof_bot};
@@ -1128,6 +1127,22 @@ char *vehiclegen_config_text(const vehiclegen_result *r, const char *mesh_rel, e
         sb_vec(&b, r->roll_axis_dir, 3, 4);
         sb_printf(&b, "}\n");
     }
+    /* the crushing roof (src/roof.h): on in the rig buck, off (one --set away) in the sedan */
+    sb_printf(&b, "# roof: the roof panel and rails and the windshield and rear-window planes (exterior) with the\n");
+    sb_printf(&b, "# roof, liner and roof rails (interior): the greenhouse crushes as one body, along z, riding\n");
+    sb_printf(&b, "# on a crush spring. f_max: FMVSS 216a asks one side of the roof to hold 3.0\n");
+    sb_printf(&b, "# times the unloaded vehicle weight within 127 mm of platen travel (%s kN here); both sides\n",
+              fnum(t1, 3.0 * r->mass_kg * 9.81 / 1000, 1));
+    sb_printf(&b, "# together 2 x that. k: that force reached at 90 mm. unload_k 5 k (a fifth springs back),\n");
+    sb_printf(&b, "# c_Ns_per_m: a damping ratio of about 0.1 for the vehicle resting on its roof,\n");
+    sb_printf(&b, "# mass_kg and c_Ns_per_m: estimates.%s\n",
+              r->has_roll_axis ? "" : " Off here by default: --set vehicle.roof.enabled=true turns it on");
+    sb_printf(&b, "roof:\n  enabled: %s\n", r->has_roll_axis ? "true" : "false");
+    sb_printf(&b, "  shapes: [roof_panel, roof_edge_l, roof_edge_r, windshield_outer, rear_window_outer, roof, roof_liner,\n           roof_rail_l, roof_rail_r]\n");
+    double fmax = 2 * 3.0 * r->mass_kg * 9.81;
+    sb_printf(&b, "  mass_kg: 30\n  k_N_m: %s\n", fnum(t1, quant(fmax / 0.09, 1e-3), 0));
+    sb_printf(&b, "  unload_k_N_m: %s\n", fnum(t1, quant(5 * fmax / 0.09, 1e-3), 0));
+    sb_printf(&b, "  f_max_N: %s\n  c_Ns_per_m: 8000\n", fnum(t1, quant(fmax, 1), 0));
     sb_printf(&b, "exterior:\n");
     for (int i = 0; i < r->next; i++) {
         const vehiclegen_part *p = &r->ext[i];

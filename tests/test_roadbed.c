@@ -19,7 +19,7 @@ static model *bare_buck(const char *test, const char *extra) {
     char text[2048], cwd[1024];
     if (!getcwd(cwd, sizeof cwd)) return NULL;
     snprintf(text, sizeof text,
-             "name: drop\nsim: {duration_s: 1.2, dt_s: 0.0005, iterations: 30}\nlimits: {max_penetration_m: 0.3}\n"
+             "name: drop\nsim: {duration_s: 1.6, dt_s: 0.0005, iterations: 30}\nlimits: {max_penetration_m: 0.3}\n"
              "materials: %s/configs/materials.yaml\nvehicle: %s/configs/vehicles/drots_rig.yaml\n"
              "motion: {mode: rig, roll: {test: %s, angle_deg: 720, rate_deg_s: -270, ramp_s: 0.25, drop_height_m: 0.15%s}}\n"
              "occupants: []\n", cwd, cwd, test, extra);
@@ -32,15 +32,19 @@ static model *bare_buck(const char *test, const char *extra) {
     return m;
 }
 
-/* Vertical momentum of buck + carriage, kg·m/s. */
+/* Vertical momentum of buck, roof body and carriage, kg·m/s. */
 static double momentum_z(const state *s) {
-    return s->m->veh.mass * dBodyGetLinearVel(s->vehicle)[2] + s->m->veh.carriage_mass * dBodyGetLinearVel(s->drop.carriage)[2];
+    double mr = s->m->roof.on ? s->m->roof.mass : 0;
+    double p = (s->m->veh.mass - mr) * dBodyGetLinearVel(s->vehicle)[2] + s->m->veh.carriage_mass * dBodyGetLinearVel(s->drop.carriage)[2];
+    return p + (s->roof.body ? mr * dBodyGetLinearVel(s->roof.body)[2] : 0);
 }
 
 TEST(roadbed_drop_falls_freely_and_meets_the_roadbed_at_the_timed_angle) {
-    /* After the release the buck (rolling about its own COM, so its hinge carries no load) and
-     * the carriage fall freely. ODE's semi-implicit Euler gives z_n = -g h^2 n(n+1)/2 after n
-     * steps exactly; the hinge and guide are solved iteratively, so allow 1e-6 m. The roof meets
+    /* After the release the buck (rolling about the COM of buck and roof body, so its hinge
+     * carries no load) and the carriage fall freely. ODE's semi-implicit Euler gives
+     * z_n = -g h^2 n(n+1)/2 after n steps exactly. The roof body rides on its spring, pressed
+     * out by the roll's centripetal load (580 N: 0.6 mm), and moves the common COM by up to
+     * 30/1528 of its swing: allow 5e-5 m. The roof meets
      * the roadbed after sqrt(2 d/g) = 0.1749 s for d = 0.15 m: the discrete fall lags by g h t/2
      * (0.4 mm, 0.25 ms) and the roof edge is still 3 deg short of its lowest point at -135 deg,
      * so it comes down a little faster than the axis: allow 5 ms and 3 deg. */
@@ -64,7 +68,7 @@ TEST(roadbed_drop_falls_freely_and_meets_the_roadbed_at_the_timed_angle) {
     double fall = s->drop.touchdown_t - s->drop.release_t;
     fprintf(stderr, "  free-fall error %.2e m; touchdown after %.4f s (%.4f s expected) at %.2f deg\n", worst, fall,
             sqrt(2 * 0.15 / g), s->drop.touchdown_roll * 180 / M_PI);
-    CHECK(worst < 1e-6);
+    CHECK(worst < 5e-5);
     CHECK_NEAR(fall, sqrt(2 * 0.15 / g), 0.005);
     CHECK_NEAR(s->drop.touchdown_roll * 180 / M_PI, -135, 3);
     sim_free(s);
@@ -114,10 +118,10 @@ TEST(roadbed_moves_with_the_roof_and_its_impulse_is_the_momentum_change) {
 }
 
 TEST(roadbed_catch_holds_the_buck_off_the_road) {
-    /* After the rebound the ratchet never lets the carriage sink by more than the stop's soft
-     * give (ERP 0.2 of a step's fall: well under 1 mm), so the roof stays off the roadbed. A
-     * stationary roadbed (roadbed_speed_m_s: 0) drags the roof: it changes the roll rate more
-     * than the synchronised one. */
+    /* After the rebound (or catch_after_s after touchdown, 0.3 s) the ratchet never lets the
+     * carriage sink by more than the stop's soft give (ERP 0.2 of a step's fall: well under
+     * 1 mm), so the roof stays off the roadbed. A stationary roadbed (roadbed_speed_m_s: 0)
+     * drags the roof: it changes the roll rate more than the synchronised one. */
     double dw[2];
     for (int k = 0; k < 2; k++) {
         model *m = bare_buck("trailing_drop", k ? ", roadbed_speed_m_s: 0" : "");
@@ -127,11 +131,12 @@ TEST(roadbed_catch_holds_the_buck_off_the_road) {
         REQUIRE(s);
         while (!s->drop.released) REQUIRE(sim_step(s));
         double w0 = s->roll_rate;
-        while (!s->drop.caught && s->t < 1.2) REQUIRE(sim_step(s));
+        while (!s->drop.caught && s->t < 1.5) REQUIRE(sim_step(s));
         REQUIRE(s->drop.caught);
+        CHECK(s->drop.catch_t <= s->drop.touchdown_t + 0.3 + 1e-9);
         dw[k] = fabs(s->roll_rate - w0);
         double z_catch = roadbed_drop(s), lowest = z_catch;
-        while (s->t < 1.2) {
+        while (s->t < 1.5) {
             REQUIRE(sim_step(s));
             double z = roadbed_drop(s);
             if (z < lowest) lowest = z;
