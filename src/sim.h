@@ -3,7 +3,8 @@
  * sim_create builds an ODE world from a read-only model: one rigid body per segment at its
  * initial pose, ball and hinge joints, contact geoms, static surfaces. sim_step advances it by
  * one time step through the stages
- *     drive → sense joints → joint torques → check → collide → step → measure contacts
+ *     drive → awareness → sense joints → joint torques (and the roof structure, roof.h) →
+ *     restraints → check → collide → step → measure contacts (roadbed drops: roadbed.h)
  * Everything a run needs is allocated in sim_create; sim_step allocates nothing.
  * ODE's error and message handlers are routed into crashbox: an ODE failure or a state that
  * leaves the model's limits marks the state diverged (sim_step returns 0) with the body, time
