@@ -131,6 +131,19 @@ TEST(cases_sled_active_joints_reduce_knee_and_ankle_excursion_pelvis_held) {
     jsonread_free(a);
 }
 
+/* How far occupant occ's pelvis moved in the vehicle over the run (results table), m. */
+static double pelvis_moved(const json_value *s, const char *occ) {
+    double d2 = 0;
+    for (int c = 0; c < 3; c++) {
+        char pi_[128], pf[128];
+        snprintf(pi_, sizeof pi_, "results_table.%s.pelvis.initial.position_m[%d]", occ, c);
+        snprintf(pf, sizeof pf, "results_table.%s.pelvis.final.position_m[%d]", occ, c);
+        double d = num(s, pf) - num(s, pi_);
+        d2 += d * d;
+    }
+    return sqrt(d2);
+}
+
 TEST(cases_rig_follows_roll_profile_and_keeps_occupants_seated) {
     REQUIRE(fixture_run_case("cases/rig_pure_roll_unaware.yaml", "r", NULL) == 0);
     csv_table *v = table("r", "vehicle.csv");
@@ -162,16 +175,9 @@ TEST(cases_rig_follows_roll_profile_and_keeps_occupants_seated) {
      * inversion (webbing stretch ~5 % over ~1.5 m plus seat and tissue compression allow some
      * 0.1-0.2 m; an ejected occupant leaves by half a metre or more). */
     for (int i = 0; i < 2; i++) {
-        char pi_[128], pf[128];
-        double d2 = 0;
-        for (int c = 0; c < 3; c++) {
-            snprintf(pi_, sizeof pi_, "results_table.%s.pelvis.initial.position_m[%d]", occ[i], c);
-            snprintf(pf, sizeof pf, "results_table.%s.pelvis.final.position_m[%d]", occ[i], c);
-            double d = num(s, pf) - num(s, pi_);
-            d2 += d * d;
-        }
-        fprintf(stderr, "  %s pelvis moved %.3f m in the vehicle\n", occ[i], sqrt(d2));
-        CHECK(sqrt(d2) < 0.25);
+        double moved = pelvis_moved(s, occ[i]);
+        fprintf(stderr, "  %s pelvis moved %.3f m in the vehicle\n", occ[i], moved);
+        CHECK(moved < 0.25);
     }
     jsonread_free(s);
 }
@@ -210,16 +216,9 @@ TEST(cases_rig_quasi_static_roll_follows_its_profile_and_hangs_in_the_belts) {
     REQUIRE(s);
     const char *occ[] = {"leading", "trailing"};
     for (int i = 0; i < 2; i++) {
-        char pi_[128], pf[128];
-        double d2 = 0;
-        for (int c = 0; c < 3; c++) {
-            snprintf(pi_, sizeof pi_, "results_table.%s.pelvis.initial.position_m[%d]", occ[i], c);
-            snprintf(pf, sizeof pf, "results_table.%s.pelvis.final.position_m[%d]", occ[i], c);
-            double d = num(s, pf) - num(s, pi_);
-            d2 += d * d;
-        }
-        fprintf(stderr, "  %s pelvis moved %.3f m in the vehicle\n", occ[i], sqrt(d2));
-        CHECK(sqrt(d2) < 0.25);
+        double moved = pelvis_moved(s, occ[i]);
+        fprintf(stderr, "  %s pelvis moved %.3f m in the vehicle\n", occ[i], moved);
+        CHECK(moved < 0.25);
     }
     jsonread_free(s);
     for (int i = 0; i < 2; i++) {
