@@ -70,17 +70,7 @@ TEST(cases_settle_m50_twice_byte_identical) {
     REQUIRE(fixture_run_case("cases/settle_m50.yaml", "a", "sim.duration_s=0.3", NULL) == 0);
     REQUIRE(fixture_run_case("cases/settle_m50.yaml", "b", "sim.duration_s=0.3", NULL) == 0);
     const char *files[] = {"kinematics.csv", "joints.csv", "head.csv", "head_contact.csv", "contact_forces.csv"};
-    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-        char pa[1200], pb[1200];
-        snprintf(pa, sizeof pa, "%s/a/%s", test_tmpdir(), files[i]);
-        snprintf(pb, sizeof pb, "%s/b/%s", test_tmpdir(), files[i]);
-        size_t na, nb;
-        char *a = test_read_file(pa, &na), *b = test_read_file(pb, &nb);
-        REQUIRE(a && b);
-        CHECK(na == nb && memcmp(a, b, na) == 0);
-        free(a);
-        free(b);
-    }
+    CHECK(fixture_same_bytes("a", "b", files, (int)(sizeof files / sizeof files[0])));
 }
 
 TEST(cases_kinematic_sled_reproduces_pulse_delta_v_and_displacement) {

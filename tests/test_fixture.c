@@ -128,3 +128,21 @@ TEST(fixture_block_body_writes) {
     CHECK_STR_HAS(text, "ankle_r");
     free(text);
 }
+
+int fixture_same_bytes(const char *a_out, const char *b_out, const char *const *files, int n) {
+    int same = 1;
+    for (int i = 0; i < n; i++) {
+        char pa[1200], pb[1200];
+        snprintf(pa, sizeof pa, "%s/%s/%s", test_tmpdir(), a_out, files[i]);
+        snprintf(pb, sizeof pb, "%s/%s/%s", test_tmpdir(), b_out, files[i]);
+        size_t na = 0, nb = 0;
+        char *a = test_read_file(pa, &na), *b = test_read_file(pb, &nb);
+        if (!a || !b || na != nb || memcmp(a, b, na) != 0) {
+            fprintf(stderr, "  %s: %s\n", files[i], !a || !b ? "missing" : "differs");
+            same = 0;
+        }
+        free(a);
+        free(b);
+    }
+    return same;
+}

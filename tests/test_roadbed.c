@@ -3,6 +3,7 @@
  * roadbed's impulse equals the change of momentum, and the catch holds the buck off the road. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -200,4 +201,14 @@ TEST(roadbed_drop_settings_that_cannot_work_are_clear_errors) {
         CHECK_STR_HAS(e.msg, "bad.yaml");
         model_free(m);
     }
+}
+
+TEST(roadbed_drop_twice_byte_identical) {
+    /* The released buck, its carriage, the moving roadbed and the crushing roof body add no
+     * source of nondeterminism: the same drop twice gives the same bytes. */
+    const char *sets[] = {"motion.roll.test=leading_drop", "sim.duration_s=0.8", "output.frames=false"};
+    REQUIRE(fixture_run_case("cases/rig_pure_roll_unaware.yaml", "a", sets[0], sets[1], sets[2], NULL) == 0);
+    REQUIRE(fixture_run_case("cases/rig_pure_roll_unaware.yaml", "b", sets[0], sets[1], sets[2], NULL) == 0);
+    const char *files[] = {"vehicle.csv", "kinematics.csv", "head_contact_leading.csv", "belts.csv"};
+    CHECK(fixture_same_bytes("a", "b", files, (int)(sizeof files / sizeof files[0])));
 }
