@@ -15,7 +15,8 @@
  *     touchdown, v = φ'·(z_low − z_axis)·(e_axis × e_z) (rolling without slip: the road speed
  *     that a vehicle rolling over the ground at this roll rate would have under it);
  *   - the roof contact is the exterior material against motion.roll.roadbed_material
- *     (configs/materials.yaml: the exterior's stiffness is the roof crush stiffness);
+ *     (configs/materials.yaml); the roof's crush is the vehicle's roof body (roof.h) when the
+ *     vehicle has one (the shipped rig buck does);
  *   - the catch: the first time the carriage moves up after touchdown (the rebound), or
  *     motion.roll.catch_after_s after touchdown at the latest, a ratchet engages. The guide's lower stop follows the carriage up and never lets it fall back, so
  *     the buck is held off the roadbed after its roof impact while it goes on rolling.
