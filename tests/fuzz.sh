@@ -22,7 +22,8 @@ done
 $B/fuzz_config -artifact_prefix=$B/ -max_total_time=$secs -rss_limit_mb=2048 -print_final_stats=0 $B/corpus_config 2>$B/fuzz_config.log \
   || { tail -40 $B/fuzz_config.log; echo "fuzz: fuzz_config found a crash"; exit 1; }
 # assimp 5.2.5 leaks C++ objects on some malformed files (inside the library; normal runs import
-# in a child process that exits): leak detection is off for this target only.
-$B/fuzz_mesh -artifact_prefix=$B/ -detect_leaks=0 -max_total_time=$secs -rss_limit_mb=2048 -timeout=20 $B/corpus_mesh 2>$B/fuzz_mesh.log \
+# in a child process that exits): leak detection is off for this target only, both libFuzzer's
+# per-input check and LeakSanitizer's report at exit (which otherwise fails the run on them).
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" $B/fuzz_mesh -artifact_prefix=$B/ -detect_leaks=0 -max_total_time=$secs -rss_limit_mb=2048 -timeout=20 $B/corpus_mesh 2>$B/fuzz_mesh.log \
   || { tail -40 $B/fuzz_mesh.log; echo "fuzz: fuzz_mesh found a crash (if inside assimp: a known 5.2.5 bug; normal runs import in a child)"; exit 1; }
 echo "fuzz: $mode run clean ($secs s per target)"
