@@ -432,6 +432,27 @@ TEST(safety_step_counts_and_rates) {
     CHECK_STR_HAS(msg, "h_stable = 2/sqrt(k/m)");
     CHECK(check_set("cases/sled_ncap_active.yaml", "sim.dt_s=0.0005", msg, sizeof msg) == 0);
     CHECK(strstr(msg, "warning") == NULL);
+    /* a covering that bottoms is as stiff as its bottom_k once it has: the rollover's foam and
+     * limb tissue bottoming at 1e11 N/m (instead of 1e6) make the arm on the seat pan the stiffest
+     * spring (h_stable 1.2e-5 s); the check used to read only their 1e5 N/m loading k */
+    char mats[1024], line[512], sets[1100];
+    snprintf(mats, sizeof mats, "%s/materials_bottom.yaml", test_tmpdir());
+    FILE *in = fopen(fixture_materials(), "r"), *out = fopen(mats, "w");
+    REQUIRE(in && out);
+    int nrep = 0;
+    while (fgets(line, sizeof line, in)) {
+        char *b = strstr(line, "bottom_k_N_m: 1.0e+6");
+        if (b) { fprintf(out, "%.*sbottom_k_N_m: 1.0e+11\n", (int)(b - line), line); nrep++; }
+        else fputs(line, out);
+    }
+    fclose(in);
+    fclose(out);
+    CHECK(nrep == 2);
+    snprintf(sets, sizeof sets, "materials=%s", mats);
+    CHECK(check_set("cases/rollover_48kmh_aware.yaml", sets, msg, sizeof msg) == 0);
+    CHECK_STR_HAS(msg, "times the stable step of the stiffest spring, contact driver.lower_arm");
+    CHECK(check_set("cases/rollover_48kmh_aware.yaml", "sim.dt_s=0.0005", msg, sizeof msg) == 0);
+    CHECK(strstr(msg, "stiffest spring") == NULL);
 }
 
 /* =========================================================================================

@@ -12,9 +12,16 @@ double stepcheck_h_stable(double k, double m_kg) {
     return 2.0 / sqrt(k / m_kg);
 }
 
-/* The stiffest linear spring of a contact pair: the loading k, or the crush law's unloading k. */
+/* The stiffest linear spring of a contact pair: the loading k, the stiffest segment of a
+ * bottoming pair (once a covering bottoms, its bottom_k takes over in series: seg_k[1..]), or the
+ * crush law's unloading k. */
 static double pair_k(const material_params *p) {
-    if (p->law == MATERIAL_LINEAR) return p->k;
+    if (p->law == MATERIAL_LINEAR) {
+        double k = p->k;
+        for (int j = 1; j <= p->nknots; j++)
+            if (p->seg_k[j] > k) k = p->seg_k[j];
+        return k;
+    }
     if (p->law == MATERIAL_CRUSH) return p->unload_k > p->k ? p->unload_k : p->k;
     return 0;   /* hertz, Hunt–Crossley: no single k */
 }
