@@ -2,6 +2,7 @@
  * whole engine step of the shipped rollover, whose contact count and island size vary most: the
  * allocation count (ODE's allocations included, routed through base/mem.h) does not change from
  * the end of the first step to the end of the run (5 s: the trip, three rolls, the landing). */
+#include <pthread.h>
 #include <stdio.h>
 
 #include "base/error.h"
@@ -33,4 +34,24 @@ TEST(step_loop_allocates_nothing_in_the_rollover) {
     CHECK(n == 0);
     sim_free(s);
     model_free(m);
+}
+
+/* The counter behind mem_count is exact when threads allocate at once: two threads making
+ * 200000 allocations each move it by exactly 400000 (a plain `long` increment lost counts). */
+enum { ALLOC_PER_THREAD = 200000 };
+
+static void *alloc_worker(void *arg) {
+    (void)arg;
+    for (int i = 0; i < ALLOC_PER_THREAD; i++) mem_free(mem_alloc(16));
+    return NULL;
+}
+
+TEST(mem_count_is_exact_across_threads) {
+    long before = mem_count();
+    pthread_t t[2];
+    int started = 0;
+    for (int i = 0; i < 2; i++) started += pthread_create(&t[i], NULL, alloc_worker, NULL) == 0;
+    REQUIRE(started == 2);
+    for (int i = 0; i < 2; i++) pthread_join(t[i], NULL);
+    CHECK(mem_count() - before == 2L * ALLOC_PER_THREAD);
 }
