@@ -8,8 +8,8 @@
 #   make fuzz             long random fuzzing runs (libFuzzer, clang); make test replays the seeds only
 
 CC       ?= gcc
-PKGS      = libode-dev libassimp-dev libosmesa6-dev libpng-dev libyaml-dev clang valgrind libcairo2-dev libfontconfig-dev libjansson-dev nettle-dev chromium slurm-wlm munge libnlopt-dev libdeflate-dev ffmpeg
-LIBS      = -lode -lassimp -lOSMesa -lpng16 -ldeflate -lyaml -lcairo -lfontconfig -ljansson -lnettle -lnlopt -lpthread -lm
+PKGS      = libode-dev libassimp-dev libosmesa6-dev libpng-dev libyaml-dev clang valgrind libcairo2-dev libfontconfig-dev libjansson-dev nettle-dev chromium slurm-wlm munge libnlopt-dev libisal-dev ffmpeg
+LIBS      = -lode -lassimp -lOSMesa -lpng16 -lisal -lyaml -lcairo -lfontconfig -ljansson -lnettle -lnlopt -lpthread -lm
 DEFAULT_CASE ?= cases/rollover_48kmh_aware.yaml
 
 WARN = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \

@@ -273,7 +273,7 @@ static int bench_png(const unsigned char *px, int w, int h, const char *dir, int
             }
         }
     for (int c = 0; c < NCASE; c++) report(cases[c].name, w, h, median(t[c], n), bytes[c]);
-    report("framepng libdeflate level 1 NONE rgb nosync (framewriter)", w, h, median(tf, n), fbytes);
+    report("framepng igzip level 1 SUB rgb nosync (framewriter)", w, h, median(tf, n), fbytes);
     report("  the same, thread CPU time (PNG ms/frame)", w, h, median(tfc, n), 0);
     framepng_free(fp);
     return 1;

@@ -1,8 +1,10 @@
-/* test_png.c — PNG writer/reader (png.c) and the background frame writer (framewriter.c). */
+/* test_png.c — PNG writer/reader (png.c), the frame encoder (framepng.c) and the background
+ * frame writer (framewriter.c). */
 #include "test.h"
 
 #include <dirent.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
@@ -13,6 +15,7 @@
 
 #include "base/pngio.h"     /* ours: "png.h" alone would find libpng's through -I */
 #include "base/error.h"
+#include "render/framepng.h"
 #include "render/framewriter.h"
 #include "base/mem.h"
 
@@ -375,4 +378,158 @@ TEST(png_and_framewriter_survive_allocation_failures) {
     }
     CHECK(failures >= 3);
     free(img);
+}
+
+/* ---- framepng.c: the frame encoder (ISA-L igzip, Sub filter) ---------------------------- */
+
+/* A w x h RGBA frame like a render: flat areas, gradients, edges, and noise where noise != 0
+ * (every byte random: incompressible). */
+static unsigned char *frame_like(int w, int h, int noise, unsigned seed) {
+    unsigned char *p = malloc((size_t)w * h * 4);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            unsigned char *q = p + 4 * ((size_t)y * w + x);
+            seed = seed * 1103515245u + 12345u;
+            if (noise) {
+                q[0] = (unsigned char)(seed >> 24); q[1] = (unsigned char)(seed >> 16); q[2] = (unsigned char)(seed >> 8);
+            } else if (((x / 8) ^ (y / 8)) & 1) {
+                q[0] = 200; q[1] = 200; q[2] = 205;                  /* checker */
+            } else {
+                q[0] = (unsigned char)x; q[1] = (unsigned char)(x + y); q[2] = (unsigned char)(3 * y);
+            }
+            q[3] = (unsigned char)(seed >> 4);                       /* alpha: ignored */
+        }
+    return p;
+}
+
+static long file_size(const char *path) {
+    struct stat st;
+    return stat(path, &st) == 0 ? (long)st.st_size : -1;
+}
+
+static uint32_t be32(const unsigned char *p) {
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+/* CRC-32 (ISO 3309, as PNG uses it), bit by bit: independent of the encoder's. */
+static uint32_t crc_bits(const unsigned char *p, size_t n) {
+    uint32_t c = 0xffffffffu;
+    for (size_t i = 0; i < n; i++) {
+        c ^= p[i];
+        for (int k = 0; k < 8; k++) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+    }
+    return c ^ 0xffffffffu;
+}
+
+/* 1 if the file at path is signature, IHDR (w x h, RGB 8-bit), one IDAT and IEND, every chunk
+ * CRC right, and the IDAT's zlib stream (header 0x78 ..., multiple of 31) ends with the
+ * Adler-32 of the Sub-filtered rows of img computed here by the definitions. */
+static int framepng_container_ok(const char *path, const unsigned char *img, int w, int h) {
+    size_t n = 0;
+    unsigned char *f = (unsigned char *)test_read_file(path, &n);
+    static const unsigned char sig[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
+    int ok = f && n >= 57 && memcmp(f, sig, 8) == 0 && be32(f + 8) == 13 && memcmp(f + 12, "IHDR", 4) == 0 &&
+             be32(f + 16) == (uint32_t)w && be32(f + 20) == (uint32_t)h && f[24] == 8 && f[25] == 2 &&
+             f[26] == 0 && f[27] == 0 && f[28] == 0 && be32(f + 29) == crc_bits(f + 12, 17) &&
+             memcmp(f + 37, "IDAT", 4) == 0;
+    size_t z = ok ? be32(f + 33) : 0;
+    ok = ok && 41 + z + 4 + 12 == n && be32(f + 41 + z) == crc_bits(f + 37, 4 + z) &&
+         be32(f + 45 + z) == 0 && memcmp(f + 49 + z, "IEND", 4) == 0 && be32(f + 53 + z) == crc_bits(f + 49 + z, 4);
+    ok = ok && z >= 6 && (f[41] & 0x0f) == 8 && ((unsigned)f[41] << 8 | f[42]) % 31 == 0;
+    if (ok) {
+        uint32_t a = 1, b = 0;   /* Adler-32 of the rows: filter byte 1, then Sub of R G B */
+        for (int y = 0; y < h; y++)
+            for (int i = -1; i < 3 * w; i++) {
+                const unsigned char *r = img + 4 * (size_t)w * y;
+                int v = i < 0 ? 1 : r[i / 3 * 4 + i % 3] - (i < 3 ? 0 : r[(i / 3 - 1) * 4 + i % 3]);
+                a = (a + (unsigned char)v) % 65521u;
+                b = (b + a) % 65521u;
+            }
+        ok = be32(f + 41 + z - 4) == (b << 16 | a);
+    }
+    free(f);
+    return ok;
+}
+
+/* Every pixel of the frame read back (libpng, through pngio) as written; alpha reads 255. */
+static int framepng_pixels_ok(const char *path, const unsigned char *img, int w, int h) {
+    error e = {0, {0}};
+    int rw = 0, rh = 0;
+    unsigned char *back = png_read_rgba(path, &rw, &rh, &e);
+    long bad = back && rw == w && rh == h ? 0 : -1;
+    for (size_t i = 0; bad >= 0 && i < (size_t)w * h * 4; i++)
+        bad += back[i] != (i % 4 == 3 ? 255 : img[i]);
+    if (bad) fprintf(stderr, "  %s %dx%d: %s (%ld bytes differ)\n", path, w, h, back ? "differs" : e.msg, bad);
+    mem_free(back);
+    return bad == 0;
+}
+
+TEST(framepng_frames_decode_to_exactly_their_pixels) {
+    /* odd widths (every tail of the 16-byte filter step), heights across the 16-row chunks,
+     * compressible and incompressible frames, through one encoder reused */
+    static const int sizes[][2] = {{1, 1}, {2, 3}, {5, 16}, {17, 17}, {33, 47}, {101, 40}, {1279, 33}, {1280, 720}};
+    error e = {0, {0}};
+    framepng *p = framepng_create(1280, 720, &e);
+    REQUIRE(p);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/enc.png", test_tmpdir());
+    for (int s = 0; s < (int)(sizeof sizes / sizeof sizes[0]); s++)
+        for (int noise = 0; noise < 2; noise++) {
+            int w = sizes[s][0], h = sizes[s][1];
+            unsigned char *img = frame_like(w, h, noise, 7u + (unsigned)s);
+            REQUIRE(framepng_write(p, path, img, w, h, 0, &e));
+            CHECK(framepng_pixels_ok(path, img, w, h));
+            CHECK(framepng_container_ok(path, img, w, h));
+            CHECK(framepng_last_bytes(p) == file_size(path));
+            if (w == 1280) {   /* compresses a frame-like image, no more than stores noise */
+                long raw = (long)framepng_rows_size(w, h);
+                if (noise) CHECK(framepng_last_bytes(p) < raw + raw / 64 + 1024);
+                else CHECK(framepng_last_bytes(p) < raw / 8);
+            }
+            free(img);
+        }
+    framepng_free(p);
+}
+
+TEST(framepng_same_frame_same_bytes) {
+    /* a fresh encoder and one that has written other frames give byte-identical files */
+    int w = 333, h = 77;
+    unsigned char *img = frame_like(w, h, 0, 3), *other = frame_like(400, 90, 1, 4);
+    error e = {0, {0}};
+    framepng *a = framepng_create(400, 90, &e), *b = framepng_create_rows(400, 90, &e);
+    REQUIRE(a && b);
+    unsigned char *rows = malloc(framepng_rows_size(w, h));
+    framepng_rows(rows, img, w, h, 4 * (size_t)w);
+    char p1[1024], p2[1024], p3[1024];
+    snprintf(p1, sizeof p1, "%s/d1.png", test_tmpdir());
+    snprintf(p2, sizeof p2, "%s/d2.png", test_tmpdir());
+    snprintf(p3, sizeof p3, "%s/d3.png", test_tmpdir());
+    REQUIRE(framepng_write(a, p1, img, w, h, 0, &e));
+    REQUIRE(framepng_write(a, p3, other, 400, 90, 0, &e));
+    REQUIRE(framepng_write(a, p2, img, w, h, 0, &e));
+    size_t n1 = 0, n2 = 0, n3 = 0;
+    char *f1 = test_read_file(p1, &n1), *f2 = test_read_file(p2, &n2);
+    REQUIRE(framepng_write_rows(b, p3, rows, w, h, &e));   /* the frame writer's path */
+    char *f3 = test_read_file(p3, &n3);
+    CHECK(f1 && f2 && f3 && n1 == n2 && n1 == n3 && memcmp(f1, f2, n1) == 0 && memcmp(f1, f3, n1) == 0);
+    free(f1); free(f2); free(f3);
+    free(rows); free(img); free(other);
+    framepng_free(a);
+    framepng_free(b);
+}
+
+TEST(framepng_create_survives_allocation_failures) {
+    int failures = 0;
+    for (long n = 0; n < 8; n++) {
+        error e = {0, {0}};
+        mem_fail_after(n);
+        framepng *p = framepng_create(64, 48, &e);
+        mem_fail_after(-1);
+        if (!p) {
+            failures++;
+            CHECK(e.code == EXIT_INTERNAL);
+        }
+        framepng_free(p);
+    }
+    CHECK(failures >= 5);   /* the encoder, stream, level buffer, chunk, rows, file buffers */
 }

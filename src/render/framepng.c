@@ -1,15 +1,22 @@
-/* framepng.c — see framepng.h (why an own PNG writer: libdeflate is twice as fast as zlib at
- * level 1 on our frames, and libpng can only use zlib).
+/* framepng.c — see framepng.h (why an own PNG writer: ISA-L's igzip compresses our frames
+ * two to five times faster than libdeflate level 1, itself twice as fast as zlib, and libpng
+ * can only use zlib; measurements there).
  *
  * A PNG file is the 8-byte signature followed by chunks, each
  *     length (4 bytes, big-endian, of the data only) | type (4 ASCII) | data | CRC-32 of type+data
  * and we write exactly three: IHDR (width, height, bit depth 8, colour type 2 = RGB,
  * compression 0, filter method 0, interlace 0), one IDAT holding the zlib stream of the
- * filtered rows (each row: filter type byte 0 = None, then R G B per pixel) and an empty IEND.
+ * filtered rows and an empty IEND. Every row is filtered with Sub (filter type 1):
+ *     Sub(x) = Raw(x) - Raw(x - 3)   (mod 256; Raw(x - 3) = 0 for the row's first pixel),
+ * byte by byte, so each colour channel is predicted by the same channel of the pixel to the
+ * left. The rows are filtered FRAMEPNG_CHUNK_ROWS at a time into a small buffer and fed to one
+ * stateful igzip stream (its history carries over between chunks, so matches reach back into
+ * earlier rows), which writes the zlib header and the Adler-32 of the filtered rows itself.
  */
 #include "render/framepng.h"
 
-#include <libdeflate.h>
+#include <isa-l/crc.h>
+#include <isa-l/igzip_lib.h>
 
 #include <assert.h>
 #include <errno.h>
@@ -23,13 +30,18 @@
 #include "base/mem.h"
 
 #define FRAMEPNG_MAX_DIM 8192
-#define FRAMEPNG_LEVEL 1          /* libdeflate level: 1 fastest .. 12 smallest */
+#define FRAMEPNG_LEVEL 1          /* igzip level: 0 fastest (static codes) .. 3 smallest */
+#define FRAMEPNG_LEVEL_BUF ISAL_DEF_LVL1_DEFAULT  /* igzip's working memory for level 1 */
+#define FRAMEPNG_CHUNK_ROWS 16    /* rows filtered and compressed at a time (61 kB at 1280 wide) */
+#define FRAMEPNG_SLACK 64         /* zeroed bytes after the chunk buffer (for SIMD over-reads) */
 #define FRAMEPNG_HEAD 41          /* signature 8 + IHDR chunk 25 + IDAT length and type 8 */
 #define FRAMEPNG_TAIL 16          /* IDAT CRC 4 + IEND chunk 12 */
 
 struct framepng {
     int max_w, max_h;
-    struct libdeflate_compressor *z;
+    struct isal_zstream *z;  /* the compression stream, reset for every frame */
+    unsigned char *level_buf;  /* its FRAMEPNG_LEVEL_BUF bytes of hash tables and tokens */
+    unsigned char *chunk;  /* FRAMEPNG_CHUNK_ROWS Sub-filtered rows (+ FRAMEPNG_SLACK) */
     unsigned char *raw;    /* framepng_write's rows: max_h * (1 + 3 max_w) bytes (NULL: rows only) */
     unsigned char *out;    /* the whole file */
     size_t out_cap;
@@ -43,8 +55,13 @@ static void put_u32(unsigned char *p, uint32_t v) {
 
 /* CRC-32 of a chunk's type and data (n bytes from p, the type first), written after them. */
 static void put_crc(unsigned char *p, size_t n) {
-    put_u32(p + n, libdeflate_crc32(0, p, n));
+    put_u32(p + n, crc32_gzip_refl(0, p, n));   /* ISA-L's CRC-32 (IEEE, reflected, as PNG's) */
 }
+
+/* Largest zlib stream of n input bytes: igzip falls back to stored blocks (5 bytes of header
+ * per at most 65,535 bytes) when its codes would be longer; a generous n/64 + 1 KiB more covers
+ * that, the zlib header and Adler-32, and any partial block (untouched pages cost no memory). */
+static size_t framepng_zlib_bound(size_t n) { return n + n / 64 + 1024; }
 
 /* An encoder; with_rows: also a buffer for framepng_write's rows. */
 static framepng *framepng_new(int max_w, int max_h, int with_rows, error *e) {
@@ -57,12 +74,14 @@ static framepng *framepng_new(int max_w, int max_h, int with_rows, error *e) {
     if (p) {
         p->max_w = max_w;
         p->max_h = max_h;
-        p->z = libdeflate_alloc_compressor(FRAMEPNG_LEVEL);
+        p->z = mem_calloc(1, sizeof *p->z);
+        p->level_buf = mem_alloc(FRAMEPNG_LEVEL_BUF);
+        p->chunk = mem_calloc(1, framepng_rows_size(max_w, FRAMEPNG_CHUNK_ROWS) + FRAMEPNG_SLACK);
         p->raw = with_rows ? mem_alloc(raw) : NULL;
-        p->out_cap = FRAMEPNG_HEAD + (p->z ? libdeflate_zlib_compress_bound(p->z, raw) : 0) + FRAMEPNG_TAIL;
+        p->out_cap = FRAMEPNG_HEAD + framepng_zlib_bound(raw) + FRAMEPNG_TAIL;
         p->out = mem_alloc(p->out_cap);
     }
-    if (!p || !p->z || (with_rows && !p->raw) || !p->out) {
+    if (!p || !p->z || !p->level_buf || !p->chunk || (with_rows && !p->raw) || !p->out) {
         framepng_free(p);
         error_set(e, EXIT_INTERNAL, "frame PNG: out of memory for %dx%d frames", max_w, max_h);
         return NULL;
@@ -75,7 +94,9 @@ framepng *framepng_create_rows(int max_w, int max_h, error *e) { return framepng
 
 void framepng_free(framepng *p) {
     if (!p) return;
-    if (p->z) libdeflate_free_compressor(p->z);
+    mem_free(p->z);
+    mem_free(p->level_buf);
+    mem_free(p->chunk);
     mem_free(p->raw);
     mem_free(p->out);
     mem_free(p);
@@ -144,6 +165,50 @@ void framepng_rows(unsigned char *dst, const unsigned char *rgba, int w, int h, 
     }
 }
 
+/* Sub-filters the n colour bytes of one row (R G B per pixel, s) into d: the first pixel as it
+ * is, then each byte minus the one 3 before it. d and s do not overlap. */
+static void framepng_sub_row(unsigned char *restrict d, const unsigned char *restrict s, size_t n) {
+    size_t i = n < 3 ? n : 3;
+    memcpy(d, s, i);
+#if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
+    for (; i + 16 <= n; i += 16) {
+        __m128i a = _mm_loadu_si128((const __m128i *)(s + i));
+        __m128i b = _mm_loadu_si128((const __m128i *)(s + i - 3));
+        _mm_storeu_si128((__m128i *)(d + i), _mm_sub_epi8(a, b));
+    }
+#endif
+    for (; i < n; i++) d[i] = (unsigned char)(s[i] - s[i - 3]);
+}
+
+/* Compresses the w x h prepared rows (filter byte 0, unfiltered) as Sub-filtered rows into one
+ * zlib stream at dst (at most cap bytes); returns its size, 0 when it does not fit or igzip
+ * fails (neither happens with framepng_zlib_bound's buffer). */
+static size_t framepng_deflate(framepng *p, const unsigned char *rows, int w, int h,
+                               unsigned char *dst, size_t cap) {
+    struct isal_zstream *z = p->z;
+    size_t row = 1 + 3 * (size_t)w;
+    isal_deflate_init(z);
+    z->level = FRAMEPNG_LEVEL;
+    z->level_buf = p->level_buf;
+    z->level_buf_size = FRAMEPNG_LEVEL_BUF;
+    z->gzip_flag = IGZIP_ZLIB;
+    z->next_out = dst;
+    z->avail_out = (uint32_t)(cap < UINT32_MAX ? cap : UINT32_MAX);
+    for (int y = 0; y < h; y += FRAMEPNG_CHUNK_ROWS) {
+        int k = h - y < FRAMEPNG_CHUNK_ROWS ? h - y : FRAMEPNG_CHUNK_ROWS;
+        unsigned char *d = p->chunk;
+        for (int j = 0; j < k; j++, d += row) {
+            d[0] = 1;   /* filter type Sub */
+            framepng_sub_row(d + 1, rows + (size_t)(y + j) * row + 1, row - 1);
+        }
+        z->next_in = p->chunk;
+        z->avail_in = (uint32_t)(d - p->chunk);
+        z->end_of_stream = y + k == h;
+        if (isal_deflate(z) != COMP_OK || z->avail_in != 0) return 0;
+    }
+    return z->internal_state.state == ZSTATE_END ? z->total_out : 0;
+}
+
 /* The whole file of the prepared rows into p->out; returns its size (0: compression failed,
  * cannot happen with the bound's buffer). */
 static size_t framepng_encode(framepng *p, const unsigned char *rows, int w, int h) {
@@ -156,8 +221,7 @@ static size_t framepng_encode(framepng *p, const unsigned char *rows, int w, int
     put_u32(o + 20, (uint32_t)h);
     o[24] = 8; o[25] = 2; o[26] = 0; o[27] = 0; o[28] = 0;
     put_crc(o + 12, 17);
-    size_t n = libdeflate_zlib_compress(p->z, rows, framepng_rows_size(w, h), o + FRAMEPNG_HEAD,
-                                        p->out_cap - FRAMEPNG_HEAD - FRAMEPNG_TAIL);
+    size_t n = framepng_deflate(p, rows, w, h, o + FRAMEPNG_HEAD, p->out_cap - FRAMEPNG_HEAD - FRAMEPNG_TAIL);
     if (n == 0) return 0;
     put_u32(o + 33, (uint32_t)n);
     memcpy(o + 37, "IDAT", 4);
