@@ -21,8 +21,8 @@
  * The Sub filter (16 bytes per SSE2 subtraction, ~0.1 ms a frame) makes igzip's output 17-23 %
  * smaller in about the same time; with it, files are about as large as libdeflate's without a
  * filter (side frames +14 %, on-board frames -2 %; make run's 550 frames 92.1 -> 93.2 MB) for
- * a fifth to a half of the time. Level 0 saves little time for 20 % more bytes; level 3 is
- * slower than libdeflate. Whole framepng_write (rows, filter, compression, CRCs, the file),
+ * a fifth to a half of the time. Level 0 saves 3-13 % of the time for 16-28 % more bytes;
+ * level 3 is slower than libdeflate. Whole framepng_write (rows, filter, compression, CRCs, the file),
  * 12 real frames at load 3: 8.5 ms and 166 kB a frame with libdeflate 1, 3.9 ms and 168 kB now.
  *
  * Deterministic: the same frame gives byte-identical files. igzip picks its SIMD code (AVX2,
