@@ -33,7 +33,7 @@
 #define FRAMEPNG_LEVEL 1          /* igzip level: 0 fastest (static codes) .. 3 smallest */
 #define FRAMEPNG_LEVEL_BUF ISAL_DEF_LVL1_DEFAULT  /* igzip's working memory for level 1 */
 #define FRAMEPNG_CHUNK_ROWS 16    /* rows filtered and compressed at a time (61 kB at 1280 wide) */
-#define FRAMEPNG_SLACK 64         /* zeroed bytes after the chunk buffer (for SIMD over-reads) */
+#define FRAMEPNG_SLACK 64         /* zeroed bytes after the chunk (should igzip read past its input) */
 #define FRAMEPNG_HEAD 41          /* signature 8 + IHDR chunk 25 + IDAT length and type 8 */
 #define FRAMEPNG_TAIL 16          /* IDAT CRC 4 + IEND chunk 12 */
 
