@@ -7,8 +7,13 @@
  * "Step convergence"), the contact force at first touch is the damper's c·v_n and the approach
  * rate v_n at the contact point already differs by those amounts before the contact; these
  * tests show that with the approach held fixed the contact converges: the mesh head on a box
- * edge (where ODE's trimesh–box depth jumps) and on a face, and the fitted sphere on a face
- * against the Kelvin–Voigt closed form. */
+ * edge and on a face, and the fitted sphere on a face against the Kelvin–Voigt closed form.
+ * The mesh head on a box also with the mesh–box pair law (contact.h, MESH ON A BOX: one contact
+ * from the clipped intersection, where ODE's trimesh–box points flip normals at the edges;
+ * tests/test_contact_ripple.c; off by default). Measured with it (h, h/2, h/4): pillar edge
+ * 1305, 1287, 1278 N (ODE's points: 1511, 1505, 1502), pillar face 1449, 1430, 1422 N (the
+ * sphere's 1448, 1430, 1421; closed form 1413), head restraint edge 694, 704, 709 N (as with
+ * ODE's points: the foam's damper at first touch). */
 #include "fixture.h"
 #include "test.h"
 
@@ -29,6 +34,10 @@ typedef struct hrig {
     contact_sys *cs;
     int head;        /* geom index of the head */
 } hrig;
+
+/* The segments whose mesh–box pairs take the pair law (contact.h, MESH ON A BOX): the case's
+ * default, or the head for the tests that say so. */
+static uint64_t hrig_mesh_box = CONTACT_MESH_BOX_DEFAULT;
 
 /* The case's materials (configs/materials.yaml): scalp 3.7e6 N/m, 1230 N·s/m; interior_trim
  * 2e5, 570; seat_foam 1.5e4, 330. The pair law is the table's series combination, as in a run. */
@@ -51,6 +60,7 @@ static int hrig_init(hrig *r, int foam) {
     if (!r->mt) { test_fail(__FILE__, __LINE__, "%s", e.msg); return 0; }
     contact_config cfg;
     contact_config_default(&cfg);
+    cfg.mesh_box_segments = hrig_mesh_box;
     r->cs = contact_sys_create(r->w, r->mt, &cfg, &e);
     if (!r->cs) { test_fail(__FILE__, __LINE__, "%s", e.msg); return 0; }
     return 1;
@@ -170,7 +180,8 @@ static void report(const char *what, const throw_result r[3]) {
 }
 
 /* Checks the step convergence of a throw aimed at point e (world) along unit direction u from
- * 0.18 m away at `speed`: every value at h and h/2 within 5 % of h/4. */
+ * 0.18 m away at `speed`: every value at h and h/2 within 5 % of h/4, and h against h/2 within
+ * 2 % (issue 14's measure: halving the step). */
 static void throw_converges(const char *what, int foam, int level, const double size[3], double rx,
                             const double e[3], const double u[3], double speed) {
     double p0[3], v0[3];
@@ -187,6 +198,9 @@ static void throw_converges(const char *what, int foam, int level, const double 
         CHECK_REL(r[i].impulse_Ns, r[2].impulse_Ns, 0.05);
         CHECK_REL(r[i].rebound_m_s, r[2].rebound_m_s, 0.05);
     }
+    CHECK_REL(r[0].peak_N, r[1].peak_N, 0.02);
+    CHECK_REL(r[0].impulse_Ns, r[1].impulse_Ns, 0.02);
+    CHECK_REL(r[0].rebound_m_s, r[1].rebound_m_s, 0.02);
 }
 
 /* The fitted sphere on a trim face at 2 m/s against the closed form of the pair's series spring
@@ -213,8 +227,8 @@ TEST(head_sphere_on_trim_face_closed_form) {
 }
 
 /* The mesh head (1280 triangles) at 2 m/s on the B-pillar trim box (0.1 × 0.08 × 0.46 m, 23°
- * about x), aimed at 45° at its vertical edge: ODE's trimesh–box depth jumps there (README
- * "Step convergence"), yet peak, impulse and rebound converge within 5 %. */
+ * about x), aimed at 45° at its vertical edge, where ODE's trimesh–box points jump (README
+ * "Step convergence"): peak, impulse and rebound converge within 2 % from h to h/2. */
 TEST(head_mesh_on_pillar_edge_converges) {
     const double size[3] = {0.1, 0.08, 0.46}, a = 23 * M_PI / 180;
     const double e[3] = {0.05, 0.04 * cos(a), 0.04 * sin(a)}, u[3] = {-M_SQRT1_2, -M_SQRT1_2, 0};
@@ -240,4 +254,18 @@ TEST(head_sphere_on_pillar_edge_converges) {
     const double size[3] = {0.1, 0.08, 0.46}, a = 23 * M_PI / 180;
     const double e[3] = {0.05, 0.04 * cos(a), 0.04 * sin(a)}, u[3] = {-M_SQRT1_2, -M_SQRT1_2, 0};
     throw_converges("sphere head on the pillar edge", 0, -1, size, a, e, u, 2.0);
+}
+
+/* The same throws with the mesh–box pair law for the head (contact.h, MESH ON A BOX): the B-pillar
+ * edge and face and the head restraint's edge converge within 2 % from h to h/2. */
+TEST(head_mesh_pair_law_throws_converge) {
+    hrig_mesh_box = CONTACT_MESH_BOX_HEAD;
+    const double size[3] = {0.1, 0.08, 0.46}, a = 23 * M_PI / 180;
+    const double e[3] = {0.05, 0.04 * cos(a), 0.04 * sin(a)}, u[3] = {-M_SQRT1_2, -M_SQRT1_2, 0};
+    throw_converges("pair law: mesh head on the pillar edge", 0, 3, size, a, e, u, 2.0);
+    const double ef[3] = {0.05, 0.01, 0.03}, uf[3] = {-1, 0, 0};
+    throw_converges("pair law: mesh head on the pillar face", 0, 3, size, a, ef, uf, 2.0);
+    const double sr[3] = {0.1, 0.26, 0.2}, er[3] = {0.05, -0.13, 0.05}, ur[3] = {-0.3, 0.954, 0};
+    throw_converges("pair law: mesh head on the head restraint's edge", 1, 3, sr, 0, er, ur, 2.0);
+    hrig_mesh_box = CONTACT_MESH_BOX_DEFAULT;
 }

@@ -12,6 +12,8 @@
 #include <string.h>
 
 #define CONTACT_SHARE_W0_M 1e-6   /* weight floor of a point's depth share, m */
+#define MESH_BOX_OPEN_MIN 0.05    /* |S|/Σ area below which the clipped surface counts as closed */
+#define MESH_BOX_AXIS_EPS 1e-9    /* |n_a| below which n does not point through the faces of axis a */
 
 /* One contact joint of this step. */
 typedef struct contact_joint {
@@ -107,6 +109,14 @@ struct contact_sys {
 
     /* vehicle frame: world = R·local + origin */
     double R[9], origin[3];
+
+    /* mesh–box pair law (MESH ON A BOX): per registered trimesh geom of a segment in
+     * cfg.mesh_box_segments its triangles in the geom's own frame (9 per triangle, filled at
+     * contact_add_geom), NULL for the others; scratch for the triangles inside a box */
+    double **mesh_tri;           /* max_geoms */
+    int *mesh_nt;                /* max_geoms */
+    int *mesh_hits;              /* mesh_hits_cap */
+    int mesh_hits_cap;
 };
 
 /* =============================================================================================
@@ -134,7 +144,8 @@ void contact_config_default(contact_config *cfg) {
                             .max_per_pair = CONTACT_PER_PAIR_DEFAULT, .raw_per_pair = 64,
                             .merge_tol_m = CONTACT_MERGE_TOL_DEFAULT_M,
                             .depth_floor_m = 1e-4, .approx1 = 1, .share = CONTACT_SHARE_DEEPEST,
-                            .max_crush_pairs = 256, .midpoint = 1};
+                            .max_crush_pairs = 256, .midpoint = 1,
+                            .mesh_box_segments = CONTACT_MESH_BOX_DEFAULT};
 }
 
 void contact_filter_default(contact_filter *f) {
@@ -199,7 +210,10 @@ void contact_sys_free(contact_sys *cs) {
     MEM_FREE(cs->geoms, cs->geom_ids, cs->rules, cs->joints, cs->allowed, cs->raw, cs->order,
              cs->kept, cs->cj, cs->pairs, cs->gsum, cs->gweight, cs->gmean, cs->gnpairs,
              cs->touched, cs->is_touched, cs->crush, cs->crush_keys, cs->cpairs, cs->crush_pool,
-             cs->cgroups, cs);
+             cs->cgroups);
+    if (cs->mesh_tri)
+        for (int i = 0; i < cs->ngeoms; i++) mem_free(cs->mesh_tri[i]);
+    MEM_FREE(cs->mesh_tri, cs->mesh_nt, cs->mesh_hits, cs);
 }
 
 contact_sys *contact_sys_create(dWorldID world, const material_table *mt, const contact_config *cfg,
@@ -231,8 +245,10 @@ contact_sys *contact_sys_create(dWorldID world, const material_table *mt, const 
     cs->cpairs = mem_calloc((size_t)cfg->max_pairs, sizeof *cs->cpairs);
     cs->crush_pool = mem_calloc((size_t)cfg->max_contacts, sizeof *cs->crush_pool);
     cs->cgroups = mem_calloc((size_t)cfg->max_pairs, sizeof *cs->cgroups);
+    cs->mesh_tri = mem_calloc(ng, sizeof *cs->mesh_tri);
+    cs->mesh_nt = mem_calloc(ng, sizeof *cs->mesh_nt);
     cs->group = dJointGroupCreate(0);
-    if (!cs->geoms || !cs->geom_ids || !cs->allowed || !cs->raw || !cs->order || !cs->kept ||
+    if (!cs->mesh_tri || !cs->mesh_nt || !cs->geoms || !cs->geom_ids || !cs->allowed || !cs->raw || !cs->order || !cs->kept ||
         !cs->cj || !cs->pairs || !cs->gsum || !cs->gweight || !cs->gmean || !cs->gnpairs ||
         !cs->touched || !cs->is_touched || !cs->crush || !cs->crush_keys || !cs->cpairs ||
         !cs->crush_pool || !cs->cgroups || !cs->group) {
@@ -256,6 +272,40 @@ contact_sys *contact_sys_create(dWorldID world, const material_table *mt, const 
     contact_set_frame(cs, eye, zero);
     cs->stats.max_depth_pair = -1;
     return cs;
+}
+
+/* Keeps the triangles of trimesh geom i in its own frame (local = Rᵀ·(world − position) at
+ * registration) for the mesh–box pair law, and grows the hit scratch to its triangle count.
+ * Returns 1, or 0 with e set (EXIT_INTERNAL, out of memory; the geom stays registered). */
+static int mesh_cache(contact_sys *cs, int i, error *e) {
+    dGeomID g = cs->geom_ids[i];
+    int nt = dGeomTriMeshGetTriangleCount(g);
+    if (nt <= 0) return 1;
+    double *tri = mem_alloc(sizeof(double) * 9 * (size_t)nt);
+    int *hits = nt > cs->mesh_hits_cap ? mem_alloc(sizeof(int) * (size_t)nt) : NULL;
+    if (!tri || (nt > cs->mesh_hits_cap && !hits)) {
+        mem_free(tri);
+        mem_free(hits);
+        return error_set(e, EXIT_INTERNAL, "contact: out of memory for mesh '%s' (%d triangles)",
+                         cs->geoms[i].name, nt);
+    }
+    const dReal *p = dGeomGetPosition(g), *r = dGeomGetRotation(g);
+    for (int t = 0; t < nt; t++) {
+        dVector3 w[3];
+        dGeomTriMeshGetTriangle(g, t, &w[0], &w[1], &w[2]);
+        for (int v = 0; v < 3; v++) {
+            double d[3] = {w[v][0] - p[0], w[v][1] - p[1], w[v][2] - p[2]};
+            for (int a = 0; a < 3; a++) tri[9 * t + 3 * v + a] = r[a] * d[0] + r[4 + a] * d[1] + r[8 + a] * d[2];
+        }
+    }
+    cs->mesh_tri[i] = tri;
+    cs->mesh_nt[i] = nt;
+    if (hits) {
+        mem_free(cs->mesh_hits);
+        cs->mesh_hits = hits;
+        cs->mesh_hits_cap = nt;
+    }
+    return 1;
 }
 
 int contact_add_geom(contact_sys *cs, dGeomID g, const contact_geom *desc, error *e) {
@@ -290,6 +340,9 @@ int contact_add_geom(contact_sys *cs, dGeomID g, const contact_geom *desc, error
     cs->geom_ids[i] = g;
     dGeomSetData(g, cg);
     cs->filter_dirty = 1;
+    if (cg->kind == CONTACT_SEGMENT && dGeomGetClass(g) == dTriMeshClass &&
+        ((cs->cfg.mesh_box_segments >> (unsigned)cg->owner) & 1u) && !mesh_cache(cs, i, e))
+        return -1;
     return i;
 }
 
@@ -871,6 +924,207 @@ static void crush_resolve(contact_sys *cs) {
     }
 }
 
+/* ---- a mesh on a box: one pair contact ------------------------------------------------------
+ * ODE's trimesh–box collider (dCollideBTL) tests each triangle on its own against the box (13
+ * separating axes per triangle) and reports per triangle the axis of least overlap. Near a box
+ * edge that axis flips between the two faces (measured, a head pressed 27 mm into the foam head
+ * restraint by a steady 400 N and slid along it: the deepest points flip from the face normal
+ * (1, 0, 0) to the top face's (0, 0, 1) from one step to the next), and the pair's points, their
+ * normals and their depths change as triangles enter and leave; summed by the deepest share, the
+ * pair's force jumped by up to 150–330 N from step to step under the steady load, and in the rig
+ * (door_front_r at 0.286 s) by 209 N in one 0.25 ms step. So for a mesh on a box the pair law is
+ * evaluated once, on quantities that are continuous in the pose (contact.h, MESH ON A BOX):
+ *   the mesh's triangles are clipped to the box (box frame, Sutherland–Hodgman on its 6 planes);
+ *   S = Σ area vectors of the clipped parts (mesh outward normals); the pair normal n = −S/|S|:
+ *       the intersection's closed surface gives −S = the area vector of the box's surface inside
+ *       the mesh, so n is the face normal exactly for a face contact and the area-weighted blend
+ *       of the two faces on an edge (continuous: a triangle enters with zero clipped area);
+ *   depth δ = the largest exit distance along n over the intersection: for a point p of the box,
+ *       e(p) = min over the faces n points through of (h_a − s_a·p_a)/|n_a|, how far p moves along
+ *       n before it leaves the box (concave, piecewise linear: its largest value over a clipped
+ *       part lies at a vertex or where an edge crosses a ridge between two face terms). On a face
+ *       (n its normal) the deepest vertex's depth, as ODE's and the deepest share's; on an edge
+ *       the edge's indentation along n (a sphere's R − |c − e| on the symmetric edge); continuous
+ *       in n and the pose. (The overlap of the supports along n, tried first, is not: a tilted n
+ *       makes points far from the edge look deeper by their lever arm, +5 % on the pillar face.)
+ *   the point P = Σ A_t·e(c_t)·c_t / Σ A_t·e(c_t), the clipped parts' centroids c_t weighted by
+ *       area times exit distance (an elastic foundation's centre of pressure: a part entering
+ *       at the rim carries zero weight).
+ * One joint at P along n with depth δ carries the whole pair law. Returns 1 with *out filled (in
+ * the orientation o1, o2: the force on o1 along +normal), 0 when the clipped surface is (nearly)
+ * closed (the mesh inside the box or the box inside the mesh: ODE's points are kept), −1 when the
+ * overlap along n is not positive (no contact). */
+#define MESH_BOX_POLY_MAX 12   /* a triangle clipped by 6 planes has at most 9 vertices */
+
+/* Keeps the part of polygon p (n vertices) with sign·x[axis] <= h in out; returns its count. */
+static int clip_plane(double (*p)[3], int n, int axis, double sign, double h, double (*out)[3]) {
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const double *a = p[i], *b = p[(i + 1) % n];
+        double da = sign * a[axis] - h, db = sign * b[axis] - h;
+        if (da <= 0) memcpy(out[m++], a, sizeof out[0]);
+        if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
+            double t = da / (da - db);
+            for (int k = 0; k < 3; k++) out[m][k] = a[k] + t * (b[k] - a[k]);
+            m++;
+        }
+    }
+    return m;
+}
+
+/* The mesh frame → box frame map of one pair: l = Rc·m + tc (Rc row-major 3x3). */
+typedef struct mesh_box_map { double Rc[9], tc[3]; } mesh_box_map;
+
+static mesh_box_map mesh_box_map_make(dGeomID mesh, dGeomID box) {
+    const dReal *pm = dGeomGetPosition(mesh), *rm = dGeomGetRotation(mesh);
+    const dReal *pb = dGeomGetPosition(box), *rb = dGeomGetRotation(box);
+    mesh_box_map m;
+    /* box-local = Rbᵀ·(Rm·m + pm − pb): Rc = Rbᵀ·Rm, tc = Rbᵀ·(pm − pb) (ODE: 3x4 row-major) */
+    double d[3] = {pm[0] - pb[0], pm[1] - pb[1], pm[2] - pb[2]};
+    for (int a = 0; a < 3; a++) {
+        for (int c = 0; c < 3; c++)
+            m.Rc[3 * a + c] = rb[a] * rm[c] + rb[4 + a] * rm[4 + c] + rb[8 + a] * rm[8 + c];
+        m.tc[a] = rb[a] * d[0] + rb[4 + a] * d[1] + rb[8 + a] * d[2];
+    }
+    return m;
+}
+
+/* Cached triangle tri (9 values, mesh frame) clipped to the box (half-lengths hb) in the box
+ * frame, into pa (pb is scratch); returns its vertex count (< 3: nothing inside). */
+static int clip_triangle(const double *tri, const mesh_box_map *m, const double hb[3],
+                         double (*pa)[3], double (*pb)[3]) {
+    for (int i = 0; i < 3; i++) {
+        const double *v = tri + 3 * i;
+        for (int a = 0; a < 3; a++)
+            pa[i][a] = m->Rc[3 * a] * v[0] + m->Rc[3 * a + 1] * v[1] + m->Rc[3 * a + 2] * v[2] + m->tc[a];
+    }
+    for (int a = 0; a < 3; a++)
+        if ((pa[0][a] > hb[a] && pa[1][a] > hb[a] && pa[2][a] > hb[a]) ||
+            (pa[0][a] < -hb[a] && pa[1][a] < -hb[a] && pa[2][a] < -hb[a]))
+            return 0;
+    int n = 3;
+    for (int a = 0; a < 3 && n >= 3; a++) {
+        n = clip_plane(pa, n, a, 1.0, hb[a], pb);
+        n = clip_plane(pb, n, a, -1.0, hb[a], pa);
+    }
+    return n;
+}
+
+/* Area vector A (by the polygon's winding), centroid c and area of a planar convex polygon. */
+static double poly_area(double (*pa)[3], int n, double A[3], double c[3]) {
+    double area = 0;
+    for (int k = 0; k < 3; k++) A[k] = c[k] = 0;
+    for (int i = 1; i + 1 < n; i++) {
+        double u[3], v[3], x[3];
+        for (int k = 0; k < 3; k++) { u[k] = pa[i][k] - pa[0][k]; v[k] = pa[i + 1][k] - pa[0][k]; }
+        x[0] = u[1] * v[2] - u[2] * v[1];
+        x[1] = u[2] * v[0] - u[0] * v[2];
+        x[2] = u[0] * v[1] - u[1] * v[0];
+        double ai = 0.5 * sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        for (int k = 0; k < 3; k++) {
+            A[k] += 0.5 * x[k];
+            c[k] += ai * (pa[0][k] + pa[i][k] + pa[i + 1][k]) / 3.0;
+        }
+        area += ai;
+    }
+    for (int k = 0; k < 3; k++) c[k] = area > 0 ? c[k] / area : pa[0][k];
+    return area;
+}
+
+/* Exit distance of box point p along n (box frame, half-lengths hb): how far p moves along n
+ * before it leaves the box, min over the faces n points through of (h_a − s_a·p_a)/|n_a|
+ * (s_a the sign of n_a). The face term is the distance below that face over the cosine. */
+static double exit_distance(const double p[3], const double n[3], const double hb[3]) {
+    double e = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        if (fabs(n[a]) < MESH_BOX_AXIS_EPS) continue;
+        double s = n[a] > 0 ? 1.0 : -1.0;
+        e = fmin(e, (hb[a] - s * p[a]) / fabs(n[a]));
+    }
+    return e > 0 ? e : 0;
+}
+
+/* The ridge between the exit terms of axes a and b (zero where they are equal; linear in p). */
+static double ridge(const double p[3], const double n[3], const double hb[3], int a, int b) {
+    double sa = n[a] > 0 ? 1.0 : -1.0, sb = n[b] > 0 ? 1.0 : -1.0;
+    return (hb[a] - sa * p[a]) * fabs(n[b]) - (hb[b] - sb * p[b]) * fabs(n[a]);
+}
+
+static int mesh_box_contact(contact_sys *cs, dGeomID o1, dGeomID o2, int gm, dContactGeom *out) {
+    int mesh_is_1 = dGeomGetClass(o1) == dTriMeshClass;
+    dGeomID mesh = mesh_is_1 ? o1 : o2, box = mesh_is_1 ? o2 : o1;
+    dVector3 side;
+    dGeomBoxGetLengths(box, side);
+    const double hb[3] = {0.5 * side[0], 0.5 * side[1], 0.5 * side[2]};
+    const dReal *bp = dGeomGetPosition(box), *br = dGeomGetRotation(box);
+    const double *tri = cs->mesh_tri[gm];
+    int nt = cs->mesh_nt[gm], nhit = 0;
+    mesh_box_map map = mesh_box_map_make(mesh, box);
+    double pa[MESH_BOX_POLY_MAX][3], pb[MESH_BOX_POLY_MAX][3];
+    /* pass 1: the area vector S and the area M0 of the clipped parts */
+    double S[3] = {0, 0, 0}, M0 = 0;
+    for (int t = 0; t < nt; t++) {
+        int n = clip_triangle(tri + 9 * t, &map, hb, pa, pb);
+        if (n < 3) continue;
+        cs->mesh_hits[nhit++] = t;
+        double A[3], c[3], area = poly_area(pa, n, A, c);
+        for (int k = 0; k < 3; k++) S[k] += A[k];
+        M0 += area;
+    }
+    double sl = sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2]);
+    if (!(M0 > 0) || sl < MESH_BOX_OPEN_MIN * M0) return 0;
+    double nb[3] = {-S[0] / sl, -S[1] / sl, -S[2] / sl};
+    /* pass 2: the depth, the largest exit distance over the clipped parts (at their vertices and
+     * where their edges cross a ridge of the exit distance), and the centre of pressure */
+    double depth = 0, W = 0, P[3] = {0, 0, 0};
+    for (int h = 0; h < nhit; h++) {
+        int n = clip_triangle(tri + 9 * cs->mesh_hits[h], &map, hb, pa, pb);
+        if (n < 3) continue;
+        for (int i = 0; i < n; i++) {
+            depth = fmax(depth, exit_distance(pa[i], nb, hb));
+            for (int a = 0; a < 3; a++)
+                for (int b = a + 1; b < 3; b++) {
+                    if (fabs(nb[a]) < MESH_BOX_AXIS_EPS || fabs(nb[b]) < MESH_BOX_AXIS_EPS) continue;
+                    const double *q0 = pa[i], *q1 = pa[(i + 1) % n];
+                    double g0 = ridge(q0, nb, hb, a, b), g1 = ridge(q1, nb, hb, a, b);
+                    if ((g0 < 0 && g1 > 0) || (g0 > 0 && g1 < 0)) {
+                        double t = g0 / (g0 - g1), q[3];
+                        for (int k = 0; k < 3; k++) q[k] = q0[k] + t * (q1[k] - q0[k]);
+                        depth = fmax(depth, exit_distance(q, nb, hb));
+                    }
+                }
+        }
+        double A[3], c[3], area = poly_area(pa, n, A, c);
+        double wt = area * exit_distance(c, nb, hb);
+        for (int k = 0; k < 3; k++) P[k] += wt * c[k];
+        W += wt;
+    }
+    if (!(depth > 0) || !(W > 0)) return -1;
+    for (int k = 0; k < 3; k++) P[k] /= W;
+    memset(out, 0, sizeof *out);
+    double sgn = mesh_is_1 ? 1.0 : -1.0;   /* the force on o1 along +normal: on the mesh along n */
+    for (int i = 0; i < 3; i++) {
+        out->pos[i] = (dReal)(bp[i] + br[4 * i] * P[0] + br[4 * i + 1] * P[1] + br[4 * i + 2] * P[2]);
+        out->normal[i] = (dReal)(sgn * (br[4 * i] * nb[0] + br[4 * i + 1] * nb[1] + br[4 * i + 2] * nb[2]));
+    }
+    out->depth = (dReal)depth;
+    out->g1 = o1;
+    out->g2 = o2;
+    out->side1 = out->side2 = -1;
+    return 1;
+}
+
+/* Does the pair (o1, o2) take the mesh–box pair law: a trimesh segment geom whose segment is in
+ * contact_config.mesh_box_segments (its triangles cached) against a box? Its geom index, or −1. */
+static int mesh_box_pair(const contact_sys *cs, dGeomID o1, dGeomID o2, const contact_geom *g1,
+                         const contact_geom *g2) {
+    int c1 = dGeomGetClass(o1), c2 = dGeomGetClass(o2);
+    const contact_geom *gm = c1 == dTriMeshClass && c2 == dBoxClass   ? g1
+                             : c2 == dTriMeshClass && c1 == dBoxClass ? g2
+                                                                      : NULL;
+    return gm && cs->mesh_tri[gm->index] ? gm->index : -1;
+}
+
 /* ---- other pairs ------------------------------------------------------------------------------ */
 
 /* Creates the joints of one geom pair from n raw points (o1 has a body); crush pairs are only
@@ -885,6 +1139,16 @@ static void pair_contacts(contact_sys *cs, dGeomID o1, dGeomID o2, const contact
     if (cs->npairs + cs->ncpairs >= cs->cfg.max_pairs) {
         cs->stats.dropped_pairs++;
         return;
+    }
+    int gm = mesh_box_pair(cs, o1, o2, g1, g2);
+    if (gm >= 0) {
+        /* one contact from the pair's continuous measure, in joint orientation already */
+        int r = mesh_box_contact(cs, o1, o2, gm, &cs->raw[0]);
+        if (r < 0) return;
+        if (r > 0) {
+            n = 1;
+            flipped = 0;
+        }
     }
     int nk = select_points(cs, n);
     dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);

@@ -127,6 +127,29 @@
  * are not crush/structure pairs (contact_config.midpoint, default on); power-law pairs use
  * their tangent stiffness and Hunt–Crossley damping of the step.
  *
+ * MESH ON A BOX (contact_config.mesh_box_segments; default none: see CONTACT_MESH_BOX_HEAD).
+ * A trimesh segment geom against a box takes ONE contact from the pair's intersection instead of ODE's points, when
+ * ODE's collider reports contact (it stays the broad test). ODE's trimesh–box collider tests each
+ * triangle alone and gives it the axis of least overlap, which near a box edge flips between the
+ * two faces from step to step, while points appear and disappear (measured: a head pressed 27 mm
+ * into the foam head restraint by a steady 400 N and slid along it changed its force by up to
+ * 130–150 N in one step; tests/test_contact_ripple.c). The pair law is evaluated at:
+ *   normal n = −S/|S|, S the area vector of the mesh's triangles clipped to the box (the
+ *     intersection's closed surface makes −S the area vector of the box's surface inside the
+ *     mesh: the face normal on a face, the area-weighted blend of the faces on an edge);
+ *   depth δ = h_B(n) − min p·n over the clipped vertices p (box frame, h_B(n) = Σ h_a·|n_a|):
+ *     the intersection's extent along n below the box's support plane — the deepest vertex's
+ *     depth on a face (as the deepest share), the edge's indentation on an edge;
+ *   point P = the clipped parts' centroids weighted by area × local depth (h_B(n) − c·n), an
+ *     elastic foundation's centre of pressure.
+ * All three are continuous in the pose (a triangle enters the box with zero clipped area and
+ * zero local depth). The joint at P along n with depth δ gets the pair's whole law (point law of
+ * SOFT CONTACT with share 1, midpoint spring as for any segment pair). Falls back to ODE's points
+ * when the clipped surface is (nearly) closed, |S| < 0.05·Σ area (the mesh inside the box or the
+ * box inside the mesh); no joint when δ <= 0. The mesh's triangles are kept in its own frame at
+ * contact_add_geom (9 doubles each; a mesh changed after registration is not seen). Cost: one
+ * pass over the mesh's triangles per pair in contact (the 1280-triangle head: about 60 µs).
+ *
  * CONTACT POINTS per geom pair: dCollide is asked for up to raw_per_pair points; they are sorted
  * deepest first and taken greedily, skipping any within merge_tol_m of one already taken
  * (near-duplicates merged, the deepest kept), up to max_per_pair. When the joint pool
@@ -148,6 +171,7 @@
 #include "engine/material.h"
 
 #include <ode/ode.h>
+#include <stdint.h>
 
 #define CONTACT_NAME_MAX 48          /* contact_geom.name, bytes including the NUL */
 #define CONTACT_SEGMENT_MAX 64       /* segment indices per occupant (owner of a SEGMENT geom) */
@@ -233,6 +257,9 @@ typedef struct contact_config {
                             structure and other geom, e.g. roof–ground), [1, 1<<16] [256] */
     int midpoint;        /* 1: the occupants' non-crush pairs get ODE damping c − k·h/2 (the
                             spring at mid-step, MIDPOINT SPRING); 0: c as given [1] */
+    uint64_t mesh_box_segments;  /* bit s: a trimesh geom of segment s against a box takes the
+                            one-contact pair law (MESH ON A BOX) instead of ODE's points
+                            [CONTACT_MESH_BOX_DEFAULT: none; CONTACT_MESH_BOX_HEAD: the head] */
 } contact_config;
 
 /* Accepted ranges of the fields a case file sets (contact.max_per_pair, contact.merge_tol_m):
@@ -247,6 +274,20 @@ typedef struct contact_config {
 #define CONTACT_MERGE_TOL_DEFAULT_M 0.002
 #define CONTACT_STR_(x) #x
 #define CONTACT_STR(x) CONTACT_STR_(x)
+
+/* The head's bit for contact_config.mesh_box_segments (segment 0, anatomy.h): its contact force
+ * is the head-contact channel (head_contact.csv). The default is none (0): ODE's points for
+ * every mesh. With the head on, every shipped case passes except one criterion, measured: the
+ * rig_pure_roll_aware trailing occupant's head peak moves +9.2 % from h = 0.25 to 0.125 ms
+ * (17.81 → 19.45 g; 18.68 g at 0.0625 ms; ODE's points: 19.56 → 20.04 g, +2.5 %). With the
+ * ripple gone its largest head acceleration is no longer the rippled pulse on door_front_r
+ * (1040 N with 100–200 N steps) but the Kelvin–Voigt damper's jump c·v at first touch
+ * (0.282 s), whose sampled peak converges at first order (17.2, 18.9, 19.0 g raw at h, h/2,
+ * h/4). Switching the head on needs that first-touch jump resolved (a continuous damping onset
+ * or a finer step in the contact window), which is not contact.c's alone. Other mesh segments
+ * (chest, pelvis, thighs, feet on the seat and floor boxes) were not measured with the law. */
+#define CONTACT_MESH_BOX_HEAD ((uint64_t)1)
+#define CONTACT_MESH_BOX_DEFAULT ((uint64_t)0)
 
 /* Plateau tangent stiffness of the crush law, as a fraction of k (see SOFT CONTACT). */
 #define CONTACT_CRUSH_KT_FLOOR 0.01
