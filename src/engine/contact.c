@@ -931,8 +931,9 @@ static void crush_resolve(contact_sys *cs) {
  * restraint by a steady 400 N and slid along it: the deepest points flip from the face normal
  * (1, 0, 0) to the top face's (0, 0, 1) from one step to the next), and the pair's points, their
  * normals and their depths change as triangles enter and leave; summed by the deepest share, the
- * pair's force jumped by up to 150–330 N from step to step under the steady load, and in the rig
- * (door_front_r at 0.286 s) by 209 N in one 0.25 ms step. So for a mesh on a box the pair law is
+ * pair's force jumped by up to 132 N (face) and 64 N (edge) from one 0.5 ms step to the next under
+ * the steady 400 N (the 1280-triangle head; the M50's 2464-triangle head 147 and 137 N), and in
+ * the rig (door_front_r at 0.286 s) by 209 N in one 0.25 ms step. So for a mesh on a box the pair law is
  * evaluated once, on quantities that are continuous in the pose (contact.h, MESH ON A BOX):
  *   the mesh's triangles are clipped to the box (box frame, Sutherland–Hodgman on its 6 planes);
  *   S = Σ area vectors of the clipped parts (mesh outward normals); the pair normal n = −S/|S|:
@@ -953,7 +954,7 @@ static void crush_resolve(contact_sys *cs) {
  * One joint at P along n with depth δ carries the whole pair law. Returns 1 with *out filled (in
  * the orientation o1, o2: the force on o1 along +normal), 0 when the clipped surface is (nearly)
  * closed (the mesh inside the box or the box inside the mesh: ODE's points are kept), −1 when the
- * overlap along n is not positive (no contact). */
+ * depth is not positive (no contact). */
 #define MESH_BOX_POLY_MAX 12   /* a triangle clipped by 6 planes has at most 9 vertices */
 
 /* Keeps the part of polygon p (n vertices) with sign·x[axis] <= h in out; returns its count. */
