@@ -17,6 +17,7 @@
 #include "fixture.h"
 #include "test.h"
 
+#include "base/mem.h"
 #include "engine/contact.h"
 #include "engine/material.h"
 
@@ -50,11 +51,13 @@ typedef struct press_result {
     double mean_f_N;      /* mean |F| */
     double mean_fn_N;     /* mean force along the pair's normal(s) (contact_pair_sum.normal_N) */
     int nmin, nmax;       /* contact points per step */
+    long allocs;          /* allocations by the contact functions over the window (ODE's counted) */
     int ok;               /* in contact at every step of the window */
 } press_result;
 
 static press_result press(const press_case *pc) {
     press_result res = {.nmin = 1 << 30};
+    mem_hook_ode();
     dInitODE2(0);
     dRandSetSeed(12345);
     dWorldID w = dWorldCreate();
@@ -147,14 +150,18 @@ static press_result press(const press_case *pc) {
         double vs = t >= 0.1 ? pc->slide_m_s : 0;
         dBodySetLinearVel(carrier, vs * t_dir[0], vs * t_dir[1], vs * t_dir[2]);
         dBodyAddForce(b, load * u[0], load * u[1], load * u[2]);
+        long a0 = mem_count();
         contact_collide(cs, sp, pc->h);
+        long a1 = mem_count();
         dWorldQuickStep(w, pc->h);
+        long a2 = mem_count();
         contact_measure(cs);
         contact_geom_sum s;
         contact_geom_sum_get(cs, hi, &s);
         const contact_pair_sum *ps = contact_pair_find(cs, hi, bi);
         double fn = ps ? ps->normal_N : 0;
         contact_clear(cs);
+        if (t >= 0.15) res.allocs += (a1 - a0) + (mem_count() - a2);
         double f = sqrt(s.force_w[0] * s.force_w[0] + s.force_w[1] * s.force_w[1] + s.force_w[2] * s.force_w[2]);
         double fu = -(s.force_w[0] * u[0] + s.force_w[1] * u[1] + s.force_w[2] * u[2]);
         if (t >= 0.15) {
@@ -219,6 +226,7 @@ TEST(contact_ripple_mesh_head_steady_press_pair_law) {
             press_note(&pc, &r);
             REQUIRE(r.ok);
             CHECK(r.nmax == 1);
+            CHECK(r.allocs == 0);   /* the pair law allocates nothing per step */
             CHECK_REL(r.mean_fu_N, pc.load_N, 0.02);
             CHECK(r.max_step_N < RIPPLE_STEP_MAX * pc.load_N);
         }
