@@ -362,8 +362,10 @@ void outputs_sample(outputs *o, const state *s) {
         recorder *r = o->veh;
         const dReal *q = dBodyGetQuaternion(s->vehicle);
         rec_num(r, t, 6);
-        for (int c = 0; c < 3; c++) rec_num(r, s->veh_pos[c], 5);
-        for (int c = 0; c < 4; c++) rec_num(r, q[c], 7);
+        /* 0.1 µm and 1e-9: a replay (motion.mode replay, engine/replay.h) differentiates the
+         * pose twice; at 2 kHz 10 µm steps would read as 4 g of acceleration noise */
+        for (int c = 0; c < 3; c++) rec_num(r, s->veh_pos[c], 7);
+        for (int c = 0; c < 4; c++) rec_num(r, q[c], 9);
         rec_num(r, s->roll * DEG, 3);
         rec_num(r, s->roll_rate * DEG, 3);
         for (int c = 0; c < 3; c++) rec_num(r, s->veh_vel[c], 5);
