@@ -314,7 +314,7 @@ static int build_vehicle(state *s, error *e) {
         dMatrix3 R;
         rot_to_3x4(v->R0, R);
         dBodySetRotation(b, R);
-        if (v->mode == MOTION_RIG || (v->mode == MOTION_SLED && !v->force_drive)) dBodySetKinematic(b);
+        if (v->mode == MOTION_RIG || v->mode == MOTION_REPLAY || (v->mode == MOTION_SLED && !v->force_drive)) dBodySetKinematic(b);
         if (v->mode == MOTION_SLED && v->force_drive) {
             dJointID sl = dJointCreateSlider(s->world, 0);
             dJointAttach(sl, b, 0);
@@ -356,7 +356,7 @@ static void initial_velocities(state *s) {
         const dReal *p = dBodyGetPosition(b);
         double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, wr[3];
         vec_cross(v->w0, r, wr);
-        if (!(i == s->m->nseg && dBodyIsKinematic(b)) || v->mode == MOTION_SLED) {
+        if (!(i == s->m->nseg && dBodyIsKinematic(b)) || v->mode == MOTION_SLED || v->mode == MOTION_REPLAY) {
             dBodySetLinearVel(b, v0[0] + wr[0], v0[1] + wr[1], v0[2] + wr[2]);
             dBodySetAngularVel(b, v->w0[0], v->w0[1], v->w0[2]);
         }
@@ -657,6 +657,30 @@ void sim_free(state *s) {
 
 static int diverge(state *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* drive, replay: the table's pose at t (vehicle_replay) on the body's centre of mass
+ * c = p + R·com, with the step's mean velocities, v = (c(t+h) − c(t))/h and
+ * ω = R(t)·Log(R(t)ᵀR(t+h))/h, so the kinematic body moves along the table without drift. */
+static void stage_drive_replay(const model *m, state *s) {
+    const vehicle_model *v = &m->veh;
+    const double h = m->sim.dt;
+    replay_kin k0, k1;
+    vehicle_replay(v, s->t, &k0);
+    vehicle_replay(v, s->t + h, &k1);
+    double c0[3], c1[3], w[3], ww[3];
+    rot_apply(k0.R, v->com, c0);
+    vec_add(c0, k0.pos, c0);
+    rot_apply(k1.R, v->com, c1);
+    vec_add(c1, k1.pos, c1);
+    replay_turn(k0.R, k1.R, w);
+    rot_apply(k0.R, w, ww);
+    dMatrix3 Ro;
+    rot_to_3x4(k0.R, Ro);
+    dBodySetPosition(s->vehicle, c0[0], c0[1], c0[2]);
+    dBodySetRotation(s->vehicle, Ro);
+    dBodySetLinearVel(s->vehicle, (c1[0] - c0[0]) / h, (c1[1] - c0[1]) / h, (c1[2] - c0[2]) / h);
+    dBodySetAngularVel(s->vehicle, ww[0] / h, ww[1] / h, ww[2] / h);
+}
+
 /* drive: the vehicle frame's prescribed motion for this step (sled pulse, rig roll), or the
  * force on a force-driven sled. Kinematic bodies get the exact pose at t and the step's mean
  * velocity, so their path follows the prescription without drift. */
@@ -681,6 +705,8 @@ static void stage_drive(const model *m, state *s) {
             double u = (x1 - x0) / h;
             dBodySetLinearVel(s->vehicle, u * d[0], u * d[1], u * d[2]);
         }
+    } else if (v->mode == MOTION_REPLAY) {
+        stage_drive_replay(m, s);
     } else if (v->mode == MOTION_RIG && !roadbed_drive(m, s)) {
         double phi0, phi1, r0, r1;
         vehicle_rig_roll(v, t, &phi0, &r0);

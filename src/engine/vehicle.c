@@ -10,6 +10,21 @@
 void vehicle_free(vehicle_model *v) {
     pulse_free(v->pulse);
     v->pulse = NULL;
+    replay_free(v->table);
+    v->table = NULL;
+}
+
+/* p_w = P + Q·p, R_w = Q·R, and the rates turned by Q (the placement does not move). */
+void vehicle_replay(const vehicle_model *v, double t, replay_kin *k) {
+    replay_kin r;
+    replay_eval(v->table, t < 0 ? 0 : t, &r);
+    if (t < 0) memset(r.vel, 0, sizeof r.vel), memset(r.acc, 0, sizeof r.acc), memset(r.omega, 0, sizeof r.omega);
+    rot_apply(v->off_R, r.pos, k->pos);
+    vec_add(k->pos, v->off_p, k->pos);
+    rot_mul(v->off_R, r.R, k->R);
+    rot_apply(v->off_R, r.vel, k->vel);
+    rot_apply(v->off_R, r.acc, k->acc);
+    rot_apply(v->off_R, r.omega, k->omega);
 }
 
 /* φ(t): 0 until start; ramp up with α = rate/ramp; constant rate; ramp down to stop at the
@@ -84,6 +99,12 @@ void vehicle_describe(const vehicle_model *v, char *buf, size_t n) {
                          v->drop_t0, v->roadbed_material, v->drop_h, v->touchdown_angle / ROT_DEG,
                          v->roadbed_speed_given ? "roadbed speed given" : "roadbed moving with the roof", v->carriage_mass);
         }
+        break;
+    }
+    case MOTION_REPLAY: {
+        char rb[512];
+        replay_describe(v->table, rb, sizeof rb);
+        snprintf(buf, n, "replay of the vehicle motion in %s", rb);
         break;
     }
     case MOTION_FREE:

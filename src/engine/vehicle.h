@@ -16,6 +16,12 @@
  *   free   a dynamic body (vehicle.mass_kg, com_m, inertia_kg_m2, exterior shapes) launched with
  *          motion.velocity_m_s + speed_kmh·direction and roll_rate_deg_s, over the world ground
  *          plane (and an optional curb that trips it).
+ *   replay the frame follows a 6-DOF table (motion.table, engine/replay.h: the interpolation law),
+ *          kinematically like the rig: the pose at t exactly, the step's mean velocity. The
+ *          table's pose is placed in the world by motion.position_m / rotation_deg (identity by
+ *          default: a run's own vehicle.csv replays where it was recorded): p_w = P + Q·p,
+ *          R_w = Q·R. The occupants start with the table's velocity at t = 0; with a settle
+ *          phase the table must start at rest and the frame holds its t = 0 pose until then.
  * Output time 0 is the start of the pulse (sled) or of the run; during the settle phase (t < 0)
  * the sled moves at its initial velocity and the rig holds φ = 0.
  */
@@ -26,8 +32,9 @@
 
 #include "base/error.h"
 #include "engine/pulse.h"
+#include "engine/replay.h"
 
-typedef enum { MOTION_FIXED, MOTION_SLED, MOTION_RIG, MOTION_FREE } motion_mode;
+typedef enum { MOTION_FIXED, MOTION_SLED, MOTION_RIG, MOTION_FREE, MOTION_REPLAY } motion_mode;   /* the schema's order */
 
 /* Rig test modes (motion.roll.test; the order of the schema's enum). */
 typedef enum { RIG_PURE_ROLL, RIG_QUASI_STATIC, RIG_DROP_CATCH, RIG_LEADING_DROP, RIG_TRAILING_DROP } rig_test;
@@ -47,6 +54,9 @@ typedef struct vehicle_model {
     /* sled */
     pulse *pulse;           /* owned */
     int force_drive;        /* 1: F = m·a on a slider; 0: kinematic */
+    /* replay_table */
+    replay_table *table;          /* owned */
+    double off_p[3], off_R[9];   /* the table's placement in the world (motion.position_m, rotation_deg) */
     /* rig */
     double axis_point[3];   /* vehicle frame, m */
     double axis_dir[3];     /* vehicle frame, unit */
@@ -72,7 +82,7 @@ typedef struct vehicle_model {
 } vehicle_model;
 
 /* vehicle_load (user/vehiclecfg.h) fills a vehicle_model from a case; vehicle_free releases
- * what it owns (the pulse). */
+ * what it owns (the pulse, the replay table). */
 void vehicle_free(vehicle_model *v);
 /* Prescribed rig roll angle φ(t) (rad) and its rate (rad/s). */
 void vehicle_rig_roll(const vehicle_model *v, double t, double *phi, double *rate);
@@ -87,6 +97,9 @@ void vehicle_rig_turn(const double Rr[9], const double a[3], const double x[3], 
  * free fall from drop_t0 for sqrt(2h/g) (g = drop_g), then a constant deceleration over catch_s to rest.
  * 0 for every other test (roadbed drops are dynamic: roadbed.h). */
 void vehicle_rig_drop(const vehicle_model *v, double t, double *z, double *rate);
+/* The replayed vehicle-frame origin at time t (s), world (vehicle.h "replay"): the table's
+ * kinematics placed by off_p/off_R; for t < 0 (a settle phase) its t = 0 pose at rest. */
+void vehicle_replay(const vehicle_model *v, double t, replay_kin *k);
 /* One line about the motion for `crashbox check` (pulse delta-v, peak, duration; roll profile). */
 void vehicle_describe(const vehicle_model *v, char *buf, size_t n);
 

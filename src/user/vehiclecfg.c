@@ -37,6 +37,45 @@ static int pulse_read(vehicle_model *v, const cfg_node *pn, error *e) {
     return 1;
 }
 
+/* motion.mode replay: the table, its placement (position_m / rotation_deg), the pose and
+ * velocities at t = 0 (vehicle.h). The launch keys of a free vehicle and a ground are refused:
+ * the table is the whole motion, and a ground would push on a vehicle that cannot respond. */
+static int replay_read(vehicle_model *v, const cfg_node *root, const cfg_node *mn, error *e) {
+    const cfg_node *sim = cfg_get(root, "sim");
+    if (!cfg_get(mn, "table")) return cfg_error(e, mn, NULL, "a replay needs 'table' (a CSV of time_s, x_m, y_m, z_m, qw, qx, qy, qz, e.g. a run's vehicle.csv)");
+    static const char *const launch[] = {"speed_kmh", "roll_pivot_m"};
+    for (int i = 0; i < 2; i++)
+        if (cfg_get(mn, launch[i])) return cfg_error(e, mn, launch[i], "a replay takes its motion from 'table': remove %s", launch[i]);
+    double v0[3];
+    cfg_vec3(mn, "velocity_m_s", v0);
+    if (vec_norm(v0) > 0) return cfg_error(e, mn, "velocity_m_s", "a replay takes its velocities from 'table': remove velocity_m_s");
+    if (cfg_num(mn, "roll_rate_deg_s") != 0) return cfg_error(e, mn, "roll_rate_deg_s", "a replay takes its velocities from 'table': remove roll_rate_deg_s");
+    if (v->ground) return cfg_error(e, cfg_get(root, "ground"), NULL, "a replayed vehicle follows its table: a ground would push on nothing that can respond (remove 'ground')");
+    error te = {0};
+    v->table = replay_from_table(cfg_str(mn, "table"), &te);
+    if (!v->table) return cfg_error(e, mn, "table", "%s", te.msg);
+    double t0 = replay_t_first(v->table), t1 = replay_t_last(v->table), dur = cfg_num(sim, "duration_s");
+    if (t0 > 0 || t1 < dur)
+        return cfg_error(e, mn, "table", "the table spans %.6g to %.6g s: expected it to cover the run, 0 to sim.duration_s = %g s", t0, t1, dur);
+    memcpy(v->off_p, v->pos0, sizeof v->pos0);
+    memcpy(v->off_R, v->R0, sizeof v->R0);
+    replay_kin k;
+    vehicle_replay(v, 0, &k);
+    memcpy(v->pos0, k.pos, sizeof k.pos);
+    memcpy(v->R0, k.R, sizeof k.R);
+    /* the centre of mass's velocity at t = 0: v + ω × R·com */
+    double rc[3], wr[3];
+    rot_apply(k.R, v->com, rc);
+    vec_cross(k.omega, rc, wr);
+    vec_add(k.vel, wr, v->v0);
+    memcpy(v->w0, k.omega, sizeof k.omega);
+    if (cfg_num(sim, "settle_s") > 0 && (vec_norm(v->v0) > 0.01 || vec_norm(v->w0) > 0.01))
+        return cfg_error(e, mn, "table", "with a settle phase (sim.settle_s) the table must start at rest: found %.3g m/s and %.3g deg/s at t = 0 (set sim.settle_s to 0: the occupants then start with the table's velocity)",
+                         vec_norm(v->v0), vec_norm(v->w0) / ROT_DEG);
+    if (cfg_num(sim, "settle_s") > 0) memset(v->v0, 0, sizeof v->v0), memset(v->w0, 0, sizeof v->w0);
+    return 1;
+}
+
 int vehicle_load(vehicle_model *v, const cfg_node *root, error *e) {
     memset(v, 0, sizeof *v);
     rot_identity(v->R0);
@@ -160,6 +199,9 @@ int vehicle_load(vehicle_model *v, const cfg_node *root, error *e) {
     case MOTION_FREE:
         if (!v->ground) return cfg_error(e, mn, NULL, "a free vehicle needs a 'ground'");
         if (!vn || !cfg_get(vn, "exterior")) return cfg_error(e, mn, NULL, "a free vehicle needs vehicle.exterior shapes to touch the ground");
+        break;
+    case MOTION_REPLAY:
+        if (!replay_read(v, root, mn, e)) return 0;
         break;
     case MOTION_FIXED: break;
     }
