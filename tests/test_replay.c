@@ -368,3 +368,85 @@ TEST(motion_replay_of_a_runs_own_vehicle_csv_reproduces_its_trajectory) {
     CHECK(da < 2e-5);
     fprintf(stderr, "  2 kHz table against the 4 kHz trajectory: largest %.3g m, %.3g rad\n", dp, da);
 }
+
+/* ---- the shipped rollover's vehicle motion, replayed --------------------------------------- */
+
+/* test_tmpdir()/file: cases/rollover_48kmh_<occ>.yaml with its motion and ground replaced by a
+ * replay of table (paths made absolute). Returns the path or NULL. */
+static const char *rollover_replay_case(const char *file, const char *occ, const char *table) {
+    char src[256], cwd[1024], line[1024];
+    snprintf(src, sizeof src, "cases/rollover_48kmh_%s.yaml", occ);
+    FILE *f = fopen(src, "r");
+    if (!f || !getcwd(cwd, sizeof cwd)) { if (f) fclose(f); return NULL; }
+    size_t cap = 1 << 16, len = 0;
+    char *text = malloc(cap);
+    int skip = 0;
+    while (fgets(line, sizeof line, f)) {
+        int top = line[0] != ' ' && line[0] != '#' && line[0] != '\n';
+        if (top) skip = !strncmp(line, "motion:", 7) || !strncmp(line, "ground:", 7);
+        if (top && !strncmp(line, "occupants:", 10))
+            len += (size_t)snprintf(text + len, cap - len, "motion: {mode: replay, table: %s}\n", table);
+        if (skip) continue;
+        char *p = strstr(line, "../configs");
+        if (p) { *p = 0; len += (size_t)snprintf(text + len, cap - len, "%s%s/configs%s", line, cwd, p + 10); }
+        else len += (size_t)snprintf(text + len, cap - len, "%s", line);
+    }
+    fclose(f);
+    const char *path = test_write_file(file, text);
+    free(text);
+    return path;
+}
+
+/* Head position (world, m) at time t from out/kinematics.csv; 0 when not found. */
+static int head_at(const char *out, double t, double x[3]) {
+    csv_table *k = fixture_table(out, "kinematics.csv");
+    if (!k) return 0;
+    const double *tt = csv_column(k, "time_s"), *c[3] = {csv_column(k, "driver.head_x_m"), csv_column(k, "driver.head_y_m"),
+                                                           csv_column(k, "driver.head_z_m")};
+    int ok = 0;
+    for (int r = 0; r < k->nrows && tt && c[0] && c[1] && c[2]; r++)
+        if (fabs(tt[r] - t) < 1e-7) { for (int i = 0; i < 3; i++) x[i] = c[i][r]; ok = 1; break; }
+    csv_free(k);
+    return ok;
+}
+
+static double head_gap(const char *a, const char *b, double t) {
+    double xa[3], xb[3], d[3];
+    if (!head_at(a, t, xa) || !head_at(b, t, xb)) return NAN;
+    vec_sub(xa, xb, d);
+    return vec_norm(d);
+}
+
+TEST(motion_replay_rollover_aware_converges_unaware_does_not) {
+    /* README "Step convergence", replayed vehicle motion: the aware driver's 1.40 s rollover
+     * strike measured on a table recorded from the free aware case at h/4, through its first
+     * major head contact (1.45 s; the seed paper compares only the first major contact between
+     * runs). With the vehicle's motion the same at every step, the aware head's path converges
+     * at first order (at 1.39 s, against h/4: 1.7 mm at h, 0.45 mm at h/2; measured on the 5 s
+     * runs) and the first major contact (B-pillar, 1.401 s) moves 0.6 % from h/2 to h/4; the
+     * unaware head is 29 mm from h/4's at h/2 (35 mm at h): it does not converge. */
+    REQUIRE(fixture_run_case("cases/rollover_48kmh_aware.yaml", "rec", "sim.duration_s=1.45", "sim.dt_s=0.000125",
+                             "sim.output_rate_hz=2000", NULL) == 0);
+    char table[1200];
+    snprintf(table, sizeof table, "%s/rec/vehicle.csv", test_tmpdir());
+    const char *ca = rollover_replay_case("ra.yaml", "aware", table), *cu = rollover_replay_case("ru.yaml", "unaware", table);
+    REQUIRE(ca && cu);
+    static const char *dt[3] = {"sim.dt_s=0.0005", "sim.dt_s=0.00025", "sim.dt_s=0.000125"};
+    static const char *oa[3] = {"a1", "a2", "a4"}, *ou[3] = {"u1", "u2", "u4"};
+    for (int i = 0; i < 3; i++) REQUIRE(fixture_run_case(ca, oa[i], "sim.duration_s=1.45", dt[i], NULL) == 0);
+    for (int i = 1; i < 3; i++) REQUIRE(fixture_run_case(cu, ou[i], "sim.duration_s=1.45", dt[i], NULL) == 0);
+    double a1 = head_gap("a1", "a4", 1.39), a2 = head_gap("a2", "a4", 1.39), u2 = head_gap("u2", "u4", 1.39);
+    fprintf(stderr, "  head at 1.39 s against h/4: aware %.2f mm (h), %.2f mm (h/2); unaware %.1f mm (h/2)\n", a1 * 1e3,
+            a2 * 1e3, u2 * 1e3);
+    CHECK(a1 < 0.004);
+    CHECK(a2 < 0.45 * a1);   /* first order: a third */
+    CHECK(u2 > 0.010);
+    json_value *s2 = fixture_summary("a2"), *s4 = fixture_summary("a4");
+    REQUIRE(s2 && s4);
+    double f2 = fixture_num(s2, "head_contact.driver.first_major.peak_N"), f4 = fixture_num(s4, "head_contact.driver.first_major.peak_N");
+    CHECK_REL(f2, f4, 0.05);
+    CHECK_NEAR(fixture_num(s2, "head_contact.driver.first_major.time_s"), fixture_num(s4, "head_contact.driver.first_major.time_s"), 0.001);
+    CHECK(f4 > 3000);   /* the 1.40 s B-pillar strike (4.37-4.47 kN measured) */
+    jsonread_free(s2);
+    jsonread_free(s4);
+}
