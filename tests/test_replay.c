@@ -354,6 +354,10 @@ TEST(motion_replay_of_a_runs_own_vehicle_csv_reproduces_its_trajectory) {
     REQUIRE(fixture_run_case(rt, "thin", "sim.output_rate_hz=4000", NULL) == 0);
     double dp, da;
     int n;
+    /* deterministic: the same replay twice gives the same bytes */
+    REQUIRE(fixture_run_case(rp, "same2", "sim.output_rate_hz=4000", NULL) == 0);
+    const char *files[] = {"vehicle.csv", "kinematics.csv"};
+    CHECK(fixture_same_bytes("same", "same2", files, 2));
     compare_vehicle("rec", "same", &dp, &da, &n);
     CHECK(n == 1601);
     CHECK(dp < 3e-7);
