@@ -251,6 +251,9 @@ TEST(motion_replay_bad_tables_name_the_line) {
     /* time going back on line 5 */
     snprintf(t, sizeof t, "%s0,0,0,0,1,0,0,0\n0.001,0,0,0,1,0,0,0\n0.002,0,0,0,1,0,0,0\n0.0015,0,0,0,1,0,0,0\n0.004,0,0,0,1,0,0,0\n", hdr);
     bad_table(t, "bad.csv:5", "time_s");
+    /* a position out of range on line 4 */
+    snprintf(t, sizeof t, "%s0,0,0,0,1,0,0,0\n0.001,0,0,0,1,0,0,0\n0.002,0,2e6,0,1,0,0,0\n0.003,0,0,0,1,0,0,0\n", hdr);
+    bad_table(t, "bad.csv:4", "within +-1e+06");
     /* a non-unit quaternion on line 3 */
     snprintf(t, sizeof t, "%s0,0,0,0,1,0,0,0\n0.001,0,0,0,1,0.1,0,0\n0.002,0,0,0,1,0,0,0\n0.003,0,0,0,1,0,0,0\n", hdr);
     bad_table(t, "bad.csv:3", "unit quaternion");

@@ -137,9 +137,13 @@ static int replay_check_row(const double *t, const double *p, const double *q, i
     double qn = sqrt(qk[0] * qk[0] + qk[1] * qk[1] + qk[2] * qk[2] + qk[3] * qk[3]);
     if (!isfinite(t[k]) || !vec_finite(p + 3 * k) || !isfinite(qn))
         return error_at(e, EXIT_BAD_INPUT, f, ln, 0, key, "expected finite time, position and quaternion");
-    if (k > 0 && !(t[k] > t[k - 1]))
-        return error_at(e, EXIT_BAD_INPUT, f, ln, 0, key, "column \"time_s\": expected a time greater than "
-                        "the previous row's %.9g s, found %.9g s", t[k - 1], t[k]);
+    if (k > 0 && !(t[k] >= t[k - 1] + REPLAY_MIN_STEP_S))
+        return error_at(e, EXIT_BAD_INPUT, f, ln, 0, key, "column \"time_s\": expected a time at least %g s "
+                        "after the previous row's %.9g s, found %.9g s", REPLAY_MIN_STEP_S, t[k - 1], t[k]);
+    if (fabs(t[k]) > REPLAY_MAX_ABS || fabs(p[3 * k]) > REPLAY_MAX_ABS || fabs(p[3 * k + 1]) > REPLAY_MAX_ABS ||
+        fabs(p[3 * k + 2]) > REPLAY_MAX_ABS)
+        return error_at(e, EXIT_BAD_INPUT, f, ln, 0, key, "expected a time (s) and position (m) within +-%g, found "
+                        "t = %.9g, [%.9g, %.9g, %.9g]", REPLAY_MAX_ABS, t[k], p[3 * k], p[3 * k + 1], p[3 * k + 2]);
     if (fabs(qn - 1) > REPLAY_QUAT_TOL)
         return error_at(e, EXIT_BAD_INPUT, f, ln, 0, key, "columns \"qw\", \"qx\", \"qy\", \"qz\": expected a "
                         "unit quaternion (|q| within %g of 1), found |q| = %.9g", REPLAY_QUAT_TOL, qn);

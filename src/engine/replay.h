@@ -38,6 +38,8 @@
 
 #define REPLAY_MAX_ROWS 2000000   /* table rows accepted */
 #define REPLAY_QUAT_TOL 1e-4      /* | |q| − 1 | accepted (the quaternion is normalised after) */
+#define REPLAY_MIN_STEP_S 1e-7    /* least time between rows, s (a 10 MHz table) */
+#define REPLAY_MAX_ABS 1e6        /* |time| (s) and |position| (m) accepted: the spline stays finite */
 
 typedef struct replay_table replay_table;    /* immutable once built */
 
@@ -51,8 +53,8 @@ typedef struct replay_kin {
 } replay_kin;
 
 /* Reads a table from a CSV (csv.h) with the columns time_s, x_m, y_m, z_m, qw, qx, qy, qz
- * (others ignored): at least 4 rows, times strictly increasing, quaternions of unit length
- * within REPLAY_QUAT_TOL, the turn between consecutive rows below 90°. Returns a new table
+ * (others ignored): at least 4 rows, times increasing by REPLAY_MIN_STEP_S at least, times and
+ * positions within REPLAY_MAX_ABS, quaternions of unit length within REPLAY_QUAT_TOL, the turn between consecutive rows below 90°. Returns a new table
  * (free with replay_free), or NULL with e set: EXIT_BAD_INPUT naming file and line (a missing
  * column names the columns found), EXIT_INTERNAL when memory runs out. */
 replay_table *replay_from_table(const char *csv_path, error *e);
