@@ -25,6 +25,7 @@
 #include <ode/ode.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define HEAD_KG 3.984    /* configs/bodies/m50.yaml */
@@ -281,4 +282,54 @@ TEST(contact_ripple_press_at_rest_closed_form) {
                     if (!edge) CHECK_REL(k * r.mean_depth_m, pc.load_N, 0.005);
                     CHECK(r.max_step_N < 1e-3 * pc.load_N);
                 }
+}
+
+/* The case key reaches the engine: the shipped rig's trailing head on door_front_r (first touch
+ * 0.2815 s, a 1040 N pulse) with `contact.head_on_box` points and pair, written every 0.25 ms
+ * step. Measured: the largest second difference of force_N inside the pulse (the first touch's
+ * damper jump c·v excluded: all of the five samples around it in contact) is 210.5 N with ODE's
+ * points and 6.8 N with the pair law; the peaks are 1039.9 and 1046.0 N. */
+static double rig_ripple_N(const char *mode, const char *out, double *peak_N) {
+    char set[64];
+    snprintf(set, sizeof set, "contact.head_on_box=%s", mode);
+    *peak_N = NAN;
+    if (fixture_run_case("cases/rig_pure_roll_aware.yaml", out, set, "sim.duration_s=0.32",
+                         "sim.output_rate_hz=4000", NULL) != 0)
+        return NAN;
+    /* force_N is the second column; the last (surface) is text, so the file is read by line */
+    char path[1200], line[512];
+    snprintf(path, sizeof path, "%s/%s/head_contact_trailing.csv", test_tmpdir(), out);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return NAN;
+    static double f[4096];
+    int n = 0;
+    if (fgets(line, sizeof line, fp))
+        while (n < 4096 && fgets(line, sizeof line, fp)) {
+            const char *c = strchr(line, ',');
+            f[n++] = c ? atof(c + 1) : NAN;
+        }
+    fclose(fp);
+    double d2max = -1, peak = 0;
+    for (int i = 0; i < n; i++) {
+        if (f[i] > peak) peak = f[i];
+        if (i < 3 || i + 1 >= n) continue;
+        int inside = 1;
+        for (int j = i - 3; j <= i + 1; j++) inside &= f[j] > 0;
+        double d2 = fabs(f[i + 1] - 2 * f[i] + f[i - 1]);
+        if (inside && d2 > d2max) d2max = d2;
+    }
+    *peak_N = peak;
+    return d2max;
+}
+
+TEST(contact_ripple_case_key_smooths_the_rig_head_pulse) {
+    double peak_points, peak_pair;
+    double r_points = rig_ripple_N("points", "ripple_points", &peak_points);
+    double r_pair = rig_ripple_N("pair", "ripple_pair", &peak_pair);
+    printf("  note:   rig trailing head: second difference %.1f N (points), %.1f N (pair); peaks %.1f, %.1f N\n",
+           r_points, r_pair, peak_points, peak_pair);
+    REQUIRE(peak_points > 500 && peak_pair > 500);   /* the pulse is there in both */
+    CHECK(r_points > 100);     /* ODE's points ripple (so the check below can fail) */
+    CHECK(r_pair < 30);        /* the pair law: under 3 % of the pulse */
+    CHECK_REL(peak_pair, peak_points, 0.05);
 }

@@ -69,6 +69,7 @@ static void contact_read(model *m, const cfg_node *root) {
     c->max_per_pair = cfg_int(cc, "max_per_pair");
     c->merge_tol_m = cfg_num(cc, "merge_tol_m");
     c->share = cfg_enum(cc, "share") == 0 ? CONTACT_SHARE_DEEPEST : CONTACT_SHARE_EQUAL;
+    c->head_box_pair = cfg_enum(cc, "head_on_box") == 1;
     c->self = (unsigned char)cfg_bool(cc, "self");
     c->occupant_occupant = (unsigned char)cfg_bool(cc, "occupant_occupant");
     c->occupant_interior = (unsigned char)cfg_bool(cc, "occupant_interior");

@@ -212,6 +212,7 @@ const cfg_key cfg_keys[] = {
     {"contact.max_per_pair", CFG_T_INT, 0, CONTACT_PER_PAIR_MIN, CONTACT_PER_PAIR_MAX, CONTACT_STR(CONTACT_PER_PAIR_DEFAULT), NULL, "contact points kept per geom pair per step"},
     {"contact.merge_tol_m", CFG_T_NUM, 0, CONTACT_MERGE_TOL_MIN_M, CONTACT_MERGE_TOL_MAX_M, CONTACT_STR(CONTACT_MERGE_TOL_DEFAULT_M), NULL, "contact points closer than this are merged (deepest kept), m"},
     {"contact.share", CFG_T_ENUM, 0, 0, 0, "deepest", "deepest|equal", "how a pair's stiffness is shared among its points"},
+    {"contact.head_on_box", CFG_T_ENUM, 0, 0, 0, "points", "points|pair", "the head's mesh on a box surface: ODE's trimesh-box points, or one pair contact from the clipped intersection (no step-to-step ripple; README Contacts)"},
     {"contact.self", CFG_T_BOOL, 0, 0, 0, "true", NULL, "segments of one occupant collide (hand-thigh, knee-knee); jointed neighbours never do"},
     {"contact.occupant_occupant", CFG_T_BOOL, 0, 0, 0, "true", NULL, "segments of different occupants collide"},
     {"contact.occupant_interior", CFG_T_BOOL, 0, 0, 0, "true", NULL, "segments collide with interior surfaces"},
