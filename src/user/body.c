@@ -63,6 +63,52 @@ static void capsule_mean_radius(const mesh *m, mesh_fit *f) {
     for (int k = 0; k < 3; k++) f->centre[k] += 0.5 * (hi + lo) * ax[k];
 }
 
+/* The thorax's capsule runs across the shoulders. mesh_fit_capsule lays a capsule along the
+ * axis of least inertia, which for a thorax flips with its proportions: M50's and M95's upper
+ * trunks are broader than tall (least inertia about the body's y: a capsule across the
+ * shoulders, its top at the jugular notch, its front on the sternum), F05's is about as tall as
+ * broad (least inertia 19° from the vertical), so her capsule stood upright, its top cap 1.31 m
+ * high, 50 mm above the notch, reaching the chin (the head's sphere overlapped it in the
+ * standing posture by 10 mm, so the head–chest pair was skipped) while its 95 mm radius left
+ * the chest's sides 30 mm outside it. The law: the capsule lies along the principal axis nearest
+ * the body's left–right axis (y of the reference posture), through the centre of the principal
+ * box; its radius and length follow the surface (capsule_mean_radius). For M50 and M95 that is
+ * the least-inertia axis itself (the fit is unchanged). */
+static void capsule_across_shoulders(const mesh *m, mesh_fit *f) {
+    mesh_fit box;
+    if (!mesh_fit_box(m, &box)) return;
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (fabs(box.rot[3 + i]) > fabs(box.rot[3 + k])) k = i;
+    /* local (x, y, z) = (e_{k+1}, e_{k+2}, e_k): a cyclic permutation keeps det +1 */
+    for (int j = 0; j < 3; j++) {
+        f->rot[3 * j] = box.rot[3 * j + (k + 1) % 3];
+        f->rot[3 * j + 1] = box.rot[3 * j + (k + 2) % 3];
+        f->rot[3 * j + 2] = box.rot[3 * j + k];
+    }
+    memcpy(f->centre, box.centre, sizeof box.centre);
+}
+
+/* The head's sphere touches the chin. In flexion the chin (menton) is what meets the chest, but
+ * the fitted sphere (centre of the principal box, radius the mean half-extent) left it 10–11 mm
+ * outside in all three bodies, so the sphere met the trunk's capsule 6–10° (about C7/T1) later
+ * than the meshes' chin met the chest. The law: the sphere keeps its radius r (its lateral
+ * reach, which the head-on-shoulder contact in a roll uses, stays), and its centre moves along
+ * the line from the box centre c to the menton m until the sphere passes through m:
+ * c' = m + r·(c − m)/|c − m|. The menton is the lowest vertex in front of the occipital
+ * condyles (oc, local coordinates of the head; x forward, z up in the reference posture). */
+static void sphere_through_chin(const mesh *m, const double oc[3], mesh_fit *f) {
+    int lo = -1;
+    for (int i = 0; i < m->nv; i++)
+        if (m->v[3 * i] > oc[0] && (lo < 0 || m->v[3 * i + 2] < m->v[3 * lo + 2])) lo = i;
+    if (lo < 0) return;
+    double d[3];
+    vec_sub(f->centre, m->v + 3 * lo, d);
+    double n = vec_norm(d);
+    if (!(n > 0)) return;
+    for (int k = 0; k < 3; k++) f->centre[k] = m->v[3 * lo + k] + f->radius * d[k] / n;
+}
+
 static void read_color(const cfg_node *n, const char *key, const float def[4], float out[4]) {
     const cfg_node *c = cfg_get(n, key);
     for (int i = 0; i < 4; i++) out[i] = def[i];
@@ -151,9 +197,19 @@ int body_build(model *m, int k, const cfg_node *occ, error *e) {
         int ok = 1;
         switch (sm->prim) {
         case GEOM_MESH: break;
-        case GEOM_SPHERE: ok = mesh_fit_sphere(&sm->surf, &fit); sm->geom_dims[0] = fit.radius; break;
+        case GEOM_SPHERE:
+            ok = mesh_fit_sphere(&sm->surf, &fit);
+            if (ok && s == SEG_HEAD) {
+                double oc[3];
+                cfg_vec3(cfg_get(joints, anatomy_joint_names[JNT_HEAD_NECK]), "center_m", oc);
+                vec_sub(oc, p.com, oc);
+                sphere_through_chin(&sm->surf, oc, &fit);
+            }
+            sm->geom_dims[0] = fit.radius;
+            break;
         case GEOM_CAPSULE:
             ok = mesh_fit_capsule(&sm->surf, &fit);
+            if (ok && s == SEG_UPPER_TRUNK) capsule_across_shoulders(&sm->surf, &fit);
             if (ok) capsule_mean_radius(&sm->surf, &fit);
             sm->geom_dims[0] = fit.radius;
             sm->geom_dims[1] = fit.length;
