@@ -160,6 +160,13 @@ static void flex_about(double p[3], const double c[3], double th) {
     p[2] = c[2] - x * sin(th) + z * cos(th);
 }
 
+/* Rotates p about the x axis through c by th (rad; > 0 bends the head to its right, toward −y). */
+static void bend_about(double p[3], const double c[3], double th) {
+    double y = p[1] - c[1], z = p[2] - c[2];
+    p[1] = c[1] + y * cos(th) - z * sin(th);
+    p[2] = c[2] + y * sin(th) + z * cos(th);
+}
+
 /* ---- a body standing, with its meshes in the world ------------------------------------------ */
 
 typedef struct standing {
@@ -256,11 +263,38 @@ static void meeting_angles(const standing *b, double *prim, double *mesh_deg) {
     }
 }
 
+/* Smallest lateral bend (deg, head and neck about C7/T1, to the right) at which the primitives
+ * meet (prim) and a head vertex enters the upper trunk's mesh outside the neck's (mesh). */
+static void bending_angles(const standing *b, double *prim, double *mesh_deg) {
+    *prim = *mesh_deg = -1;
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; k++) lo[k] = 1e30, hi[k] = -1e30;
+    for (int i = 0; i < b->trunk->surf.nv; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], b->wt[3 * i + k]);
+            hi[k] = fmax(hi[k], b->wt[3 * i + k]);
+        }
+    for (double deg = 0; deg <= 90 && (*prim < 0 || *mesh_deg < 0); deg += 0.5) {
+        double th = deg * M_PI / 180;
+        core s = b->sph;
+        bend_about(s.a, b->c7, th);
+        memcpy(s.b, s.a, sizeof s.a);
+        if (*prim < 0 && sphere_capsule_gap(&s, &b->cap) <= 0) *prim = deg;
+        for (int i = 0; *mesh_deg < 0 && i < b->head->surf.nv; i++) {
+            double p[3];
+            memcpy(p, b->wh + 3 * i, sizeof p);
+            bend_about(p, b->c7, th);
+            if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2]) continue;
+            if (inside(b->trunk, b->wt, p) && !inside(b->neck, b->wn, p)) *mesh_deg = deg;
+        }
+    }
+}
+
 /* The head–upper-trunk pair is active in every size (not among the pairs sim.c skips because
  * they overlap at the start), and its start clearance is positive and at most 10 mm more than
  * the meshes' own chin-to-notch distance: a clearance much larger than the meshes' would let
- * the chin into the chest before the primitives touch. Measured (session 7): F05 26.6 mm
- * (chin–notch 30.6 mm), M50 46.1 mm (48.8), M95 55.8 mm (51.5); before, F05 overlapped by
+ * the chin into the chest before the primitives touch. Measured (session 7): F05 27.2 mm
+ * (chin–notch 30.6 mm), M50 46.9 mm (48.8), M95 56.6 mm (51.5); before, F05 overlapped by
  * 9.7 mm and the pair was skipped, M50 54.3 mm, M95 65.2 mm. */
 TEST(selfcontact_head_chest_pair_active_with_clearance) {
     for (int k = 0; k < 3; k++) {
@@ -302,6 +336,25 @@ TEST(selfcontact_head_chest_meet_where_the_meshes_do) {
         CHECK(mdeg > 15 && mdeg < 50);
         CHECK(prim >= mdeg - 2);
         CHECK(prim <= mdeg + 5);
+        standing_free(&b);
+    }
+}
+
+/* Bent sideways about C7/T1, the head's sphere meets the shoulder (the trunk's capsule) at most
+ * 6° before and at most 3° after the head's mesh meets the trunk's: the sphere reaches as far
+ * sideways as the head. Measured (session 7): primitives / meshes F05 52.5° / 58.0°, M50 62.5° /
+ * 66.5°, M95 66.5° / 68.0°; with the session-6 sphere (radius the mean half-extent, 17–20 mm
+ * wider than the head) F05 overlapping at 0°, M50 59.5°, M95 63.5°. */
+TEST(selfcontact_head_meets_shoulder_where_the_meshes_do) {
+    for (int k = 0; k < 3; k++) {
+        standing b;
+        REQUIRE(standing_load(body_ids[k], &b));
+        double prim, mdeg;
+        bending_angles(&b, &prim, &mdeg);
+        printf("  %s: bent about C7/T1, the primitives meet at %.1f deg, the meshes at %.1f deg\n", body_ids[k], prim, mdeg);
+        CHECK(mdeg > 40 && mdeg < 80);
+        CHECK(prim >= mdeg - 6);
+        CHECK(prim <= mdeg + 3);
         standing_free(&b);
     }
 }

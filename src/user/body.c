@@ -69,11 +69,11 @@ static void capsule_mean_radius(const mesh *m, mesh_fit *f) {
  * shoulders, its top at the jugular notch, its front on the sternum), F05's is about as tall as
  * broad (least inertia 19° from the vertical), so her capsule stood upright, its top cap 1.31 m
  * high, 50 mm above the notch, reaching the chin (the head's sphere overlapped it in the
- * standing posture by 10 mm, so the head–chest pair was skipped) while its 95 mm radius left
- * the chest's sides 30 mm outside it. The law: the capsule lies along the principal axis nearest
- * the body's left–right axis (y of the reference posture), through the centre of the principal
- * box; its radius and length follow the surface (capsule_mean_radius). For M50 and M95 that is
- * the least-inertia axis itself (the fit is unchanged). */
+ * standing posture by 9.7 mm, so the head–chest pair was skipped), while its 95 mm radius fell
+ * 31 mm short of her half chest breadth (126 mm). The law: the capsule lies along the principal
+ * axis nearest the body's left–right axis (y of the reference posture), through the centre of
+ * the principal box; its radius and length follow the surface (capsule_mean_radius). For M50
+ * and M95 that is the least-inertia axis itself (their fit is unchanged). */
 static void capsule_across_shoulders(const mesh *m, mesh_fit *f) {
     mesh_fit box;
     if (!mesh_fit_box(m, &box)) return;
@@ -89,19 +89,30 @@ static void capsule_across_shoulders(const mesh *m, mesh_fit *f) {
     memcpy(f->centre, box.centre, sizeof box.centre);
 }
 
-/* The head's sphere touches the chin. In flexion the chin (menton) is what meets the chest, but
- * the fitted sphere (centre of the principal box, radius the mean half-extent) left it 10–11 mm
- * outside in all three bodies, so the sphere met the trunk's capsule 6–10° (about C7/T1) later
- * than the meshes' chin met the chest. The law: the sphere keeps its radius r (its lateral
- * reach, which the head-on-shoulder contact in a roll uses, stays), and its centre moves along
- * the line from the box centre c to the menton m until the sphere passes through m:
- * c' = m + r·(c − m)/|c − m|. The menton is the lowest vertex in front of the occipital
- * condyles (oc, local coordinates of the head; x forward, z up in the reference posture). */
+/* The head's sphere touches the chin and reaches as far sideways as the head. The fitted sphere
+ * (centre of the principal box, radius the mean half-extent: 0.094 / 0.105 / 0.111 m for F05 /
+ * M50 / M95) left the chin (menton) 8.5–9.8 mm outside it, so it met the trunk's capsule 6–10°
+ * (turned about C7/T1) after the meshes' chin met the chest, and it reached 17–20 mm beyond the
+ * sides of the head, so in lateral flexion it met the shoulder 4.5–7° before the head's mesh did
+ * (M95, M50; F05's overlapped her capsule) (tests/test_selfcontact.c). The law: the radius is the head's half-breadth (half its extent
+ * along y, the ears included), r = (y_max − y_min)/2, and the centre lies on the line from the
+ * box centre c to the menton m, one radius from m: c' = m + r·(c − m)/|c − m|, so the sphere
+ * passes through the menton. The menton is the lowest vertex in front of the occipital
+ * condyles (oc, local coordinates of the head; x forward, y left, z up in the reference
+ * posture). The sphere then leaves the top and back of the cranium uncovered (6–7 cm and 2–3 cm
+ * for M50): self contact there (the head on its own upper back in extension) is not reached
+ * within 120° of extension by either the meshes or the primitives. */
 static void sphere_through_chin(const mesh *m, const double oc[3], mesh_fit *f) {
     int lo = -1;
     for (int i = 0; i < m->nv; i++)
         if (m->v[3 * i] > oc[0] && (lo < 0 || m->v[3 * i + 2] < m->v[3 * lo + 2])) lo = i;
     if (lo < 0) return;
+    double ylo = m->v[1], yhi = m->v[1];
+    for (int i = 1; i < m->nv; i++) {
+        ylo = fmin(ylo, m->v[3 * i + 1]);
+        yhi = fmax(yhi, m->v[3 * i + 1]);
+    }
+    f->radius = 0.5 * (yhi - ylo);
     double d[3];
     vec_sub(f->centre, m->v + 3 * lo, d);
     double n = vec_norm(d);
