@@ -7,6 +7,7 @@
  *     distance;
  *   - turned about C7/T1, the primitives meet where the meshes' chin meets the exposed chest (a
  *     head vertex inside the upper trunk's mesh and not inside the neck's);
+ *   - bent sideways about C7/T1, the head's sphere meets the shoulder where the head's mesh does;
  *   - a head driven into flexion by a known moment on a welded trunk comes to rest with its chin
  *     on the chest and the meshes at most a few mm into each other; with the pair disabled the
  *     same head goes through the chest (the control that shows the test can fail).
