@@ -5,7 +5,7 @@ description: "F05, three-point belt, 50 km/h half-sine, unaware"
 sim:
   duration_s: 0.2
   settle_s: 6.0         # longest settle; it ends once the occupant is at rest (sim.settle_*)
-  dt_s: 0.0005
+  dt_s: 0.00025       # the chin meets the chest at about 2.5 m/s: at 0.5 ms its first touch put the head peak 6.9 % below h/2's (README Results)
   iterations: 30      # QuickStep
 materials: ../configs/materials.yaml
 restraint_data: ../configs/restraints/belt_webbing.yaml

@@ -129,7 +129,7 @@ static void check_convergence(const json_value *a, const json_value *b, const ch
  * (tests/test_rollover_conv.c checks both mechanisms; README "Step convergence"). */
 TEST(channels_halving_the_step_changes_the_measures_by_less_than_5_percent) {
     static const struct { const char *c, *occ[2], *dur, *h1, *h2; } v[7] = {
-        {"cases/sled_halfsine_3pt_f05_unaware.yaml", {"f05", NULL}, "sim.duration_s=0.2", "sim.dt_s=0.0005", "sim.dt_s=0.00025"},
+        {"cases/sled_halfsine_3pt_f05_unaware.yaml", {"f05", NULL}, "sim.duration_s=0.2", "sim.dt_s=0.00025", "sim.dt_s=0.000125"},
         {"cases/sled_halfsine_3pt_m95_aware.yaml", {"m95", NULL}, "sim.duration_s=0.2", "sim.dt_s=0.0005", "sim.dt_s=0.00025"},
         {"cases/sled_halfsine_3pt_unaware.yaml", {"m50", NULL}, "sim.duration_s=0.2", "sim.dt_s=0.0005", "sim.dt_s=0.00025"},
         {"cases/sled_halfsine_3pt_aware.yaml", {"m50", NULL}, "sim.duration_s=0.2", "sim.dt_s=0.0005", "sim.dt_s=0.00025"},

@@ -430,7 +430,7 @@ TEST(motion_replay_rollover_aware_converges_unaware_does_not) {
      * major head contact (1.45 s; the seed paper compares only the first major contact between
      * runs). With the vehicle's motion the same at every step, the aware head's path converges
      * at first order (at 1.39 s, against h/4: 1.7 mm at h, 0.45 mm at h/2; measured on the 5 s
-     * runs) and the first major contact (B-pillar, 1.401 s) moves 0.6 % from h/2 to h/4; the
+     * runs) and the largest head contact (B-pillar, 1.401 s) moves under 5 % from h/2 to h/4; the
      * unaware head is 29 mm from h/4's at h/2 (35 mm at h): it does not converge. */
     REQUIRE(fixture_run_case("cases/rollover_48kmh_aware.yaml", "rec", "sim.duration_s=1.45", "sim.dt_s=0.000125",
                              "sim.output_rate_hz=2000", NULL) == 0);
@@ -450,10 +450,13 @@ TEST(motion_replay_rollover_aware_converges_unaware_does_not) {
     CHECK(u2 > 0.010);
     json_value *s2 = fixture_summary("a2"), *s4 = fixture_summary("a4");
     REQUIRE(s2 && s4);
-    double f2 = fixture_num(s2, "head_contact.driver.first_major.peak_N"), f4 = fixture_num(s4, "head_contact.driver.first_major.peak_N");
+    /* the run's largest head contact, the 1.40 s B-pillar strike (4.28-4.47 kN measured), not
+     * `first_major`: since the head-chest fits an early 0.29 s B-pillar strike sits at the 1 kN
+     * threshold (1038 N at h/4, below it at h/2), so which strike is "first major" flips */
+    double f2 = fixture_num(s2, "head_contact.driver.peak_force_N"), f4 = fixture_num(s4, "head_contact.driver.peak_force_N");
     CHECK_REL(f2, f4, 0.05);
-    CHECK_NEAR(fixture_num(s2, "head_contact.driver.first_major.time_s"), fixture_num(s4, "head_contact.driver.first_major.time_s"), 0.001);
-    CHECK(f4 > 3000);   /* the 1.40 s B-pillar strike (4.37-4.47 kN measured) */
+    CHECK_NEAR(fixture_num(s2, "head_contact.driver.peak_time_s"), fixture_num(s4, "head_contact.driver.peak_time_s"), 0.001);
+    CHECK(f4 > 3000);
     jsonread_free(s2);
     jsonread_free(s4);
 }
