@@ -46,11 +46,14 @@ typedef struct defer_item {
     int n;              /* DEFER_STRIP: vertex count */
 } defer_item;
 
-/* Queued text (its bytes live in r->text). */
+/* Queued text (its bytes live in r->text; its glyph rectangles, laid out in render_end, in
+ * r->rects). */
 typedef struct text_item {
     int x, y, scale;
     float rgba[4];
     size_t off;
+    size_t rect0;       /* first rectangle (4 ints each) in r->rects */
+    int nrect;          /* rectangles: one pass (the shadow is the same ones offset) */
 } text_item;
 
 struct render {
@@ -78,7 +81,9 @@ struct render {
     float *strip; size_t cap_strip;              /* ribbon being drawn now */
     text_item *texts; size_t ntexts, cap_texts;
     char *text; size_t ntext, cap_text;
-    int *rects; size_t cap_rects;
+    int *rects; size_t nrects, cap_rects;
+    unsigned char *pix;         /* render_pixels' image (w*h*4, allocated on its first use) */
+    int pix_valid;              /* pix holds the last finished frame, text included */
 };
 
 /* ---------------------------------------------------------------------------------------
@@ -300,7 +305,7 @@ render *render_create(int w, int h, error *e) {
 void render_destroy(render *r) {
     if (!r) return;
     render_gl_destroy(r->gl);
-    MEM_FREE(r->mesh, r->items, r->order, r->dstrip, r->strip, r->texts, r->text, r->rects, r);
+    MEM_FREE(r->mesh, r->items, r->order, r->dstrip, r->strip, r->texts, r->text, r->rects, r->pix, r);
 }
 
 int render_mesh_count(const render *r) { return r->nmesh; }
@@ -560,7 +565,8 @@ int render_begin(render *r, const render_camera *cam, error *e) {
     r->px_per_m_at_1m = 0.5 * r->h / r->tan_y;
     r->frame_tris = 0;
     r->have_frame = 0;
-    r->nitems = r->ndstrip = r->ntexts = r->ntext = 0;
+    r->pix_valid = 0;
+    r->nitems = r->ndstrip = r->ntexts = r->ntext = r->nrects = 0;
     error_clear(&r->err);
     if (!render_gl_begin(r->gl, r->view, r->proj, r->bg, e)) return 0;
     r->in_frame = 1;
@@ -734,17 +740,17 @@ static int render_glyph_run_at(const char *g, int gx, int gy, int len) {
     return 1;
 }
 
-/* Lays out text as rectangles (x, y, w, h), one per horizontal run of set glyph pixels, the
- * same run in the rows below merged into it (the rectangles of a glyph stay disjoint, so the
- * blended pixels are the same, byte for byte). A two-line label is 387 rectangles per pass
- * instead of 586: llvmpipe pays per tiny triangle, and one run without labels took 17 % less
- * rasteriser CPU (within the 20 % spread of runs under load).
- * Returns the count, or -1 (frame error set) when memory runs out. */
-static int render_text_rects(render *r, const text_item *t) {
+/* Lays out text item t as rectangles (x, y, w, h), one per horizontal run of set glyph
+ * pixels, the same run in the rows below merged into it (the rectangles of a glyph stay
+ * disjoint, so each pixel is blended once per pass), appended to r->rects. A two-line label
+ * is 387 rectangles per pass instead of 586. Returns 1, or 0 (frame error set) when memory
+ * runs out. */
+static int render_text_rects(render *r, text_item *t) {
     const char *s = r->text + t->off;
     long pen_x = t->x, pen_y = t->y, sc = t->scale;
-    size_t n = 0;
+    size_t n = r->nrects;
     unsigned cp;
+    t->rect0 = n;
     while ((cp = font_next_codepoint(&s)) != 0) {
         if (cp == '\n') { pen_x = t->x; pen_y += FONT_LINE_H * sc; continue; }
         const char *g = font_glyph(cp);
@@ -757,7 +763,7 @@ static int render_text_rects(render *r, const text_item *t) {
                 while (gy + rows < FONT_GLYPH_H && render_glyph_run_at(g, gx, gy + rows, run)) rows++;
                 if (!render_reserve(r, (void **)&r->rects, &r->cap_rects, 4 * (n + 1),
                                     sizeof *r->rects))
-                    return -1;
+                    return 0;
                 long x0 = pen_x + gx * sc, y0 = pen_y + gy * sc;
                 if (x0 > -(1L << 20) && x0 < (1L << 20) && y0 > -(1L << 20) && y0 < (1L << 20)) {
                     int *q = r->rects + 4 * n++;
@@ -766,7 +772,9 @@ static int render_text_rects(render *r, const text_item *t) {
             }
         pen_x += FONT_ADVANCE_X * sc;
     }
-    return (int)n;
+    t->nrect = (int)(n - t->rect0);
+    r->nrects = n;
+    return 1;
 }
 
 /* Translucent items, farthest first (insertion sort: a handful per frame). */
@@ -790,24 +798,63 @@ static void render_draw_translucent(render *r) {
     }
 }
 
-/* Text with a drop shadow (black, 60 % opaque, offset by one font pixel right and down). */
-static void render_draw_texts(render *r) {
+/* ---------------------------------------------------------------------------------------
+ * Text, composited on the CPU
+ *
+ * Text is blended into the image after it is read back, not drawn by the rasteriser: a
+ * two-line label is ~800 tiny blended quads (shadow and text), which cost llvmpipe 2.2-2.5 ms
+ * of rasteriser CPU per 1280x720 frame (measured by leaving the label out of make run's case,
+ * both cameras), against some 30 us here. The blend is GL's (colour = src a + dst (1 - a),
+ * alpha kept) in 8-bit unorm arithmetic as llvmpipe does it: x·y/255 rounded
+ * ((t + (t >> 8)) >> 8 with t = x·y + 128), the two products added.
+ * --------------------------------------------------------------------------------------- */
+
+/* x·y/255 rounded to the nearest (exact for x, y in 0..255). */
+static unsigned render_mul255(unsigned x, unsigned y) {
+    unsigned t = x * y + 128;
+    return (t + (t >> 8)) >> 8;
+}
+
+/* Blends colour rgba over the rectangles q[0..n) (x, y, w, h; y down from the top), moved by
+ * (dx, dy) and clipped to the w x h image img (RGBA, top row first). */
+static void render_blend_rects(const render *r, unsigned char *img, const int *q, int n, int dx,
+                               int dy, const float rgba[4]) {
+    unsigned a = render_u8(rgba[3]), na = 255 - a, src[3];
+    for (int k = 0; k < 3; k++) src[k] = render_mul255(render_u8(rgba[k]), a);
+    for (int i = 0; i < n; i++, q += 4) {
+        int x0 = q[0] + dx, y0 = q[1] + dy, x1 = x0 + q[2], y1 = y0 + q[3];
+        if (x0 < 0) x0 = 0;
+        if (y0 < 0) y0 = 0;
+        if (x1 > r->w) x1 = r->w;
+        if (y1 > r->h) y1 = r->h;
+        for (int y = y0; y < y1; y++) {
+            unsigned char *p = img + 4 * ((size_t)y * (size_t)r->w + (size_t)x0);
+            for (int x = x0; x < x1; x++, p += 4)
+                for (int k = 0; k < 3; k++) {
+                    unsigned v = src[k] + render_mul255(p[k], na);
+                    p[k] = (unsigned char)(v > 255 ? 255 : v);
+                }
+        }
+    }
+}
+
+/* Every queued text, in order: its drop shadow (black, 60 % opaque, offset by one font pixel
+ * right and down), then the text. */
+static void render_composite_texts(const render *r, unsigned char *img) {
     static const float shadow[4] = {0, 0, 0, 0.6f};
     for (size_t i = 0; i < r->ntexts; i++) {
         const text_item *t = &r->texts[i];
-        int n = render_text_rects(r, t);
-        if (n <= 0) continue;
-        for (int k = 0; k < n; k++) { r->rects[4 * k] += t->scale; r->rects[4 * k + 1] += t->scale; }
-        render_gl_draw_rects(r->gl, r->rects, n, shadow);
-        for (int k = 0; k < n; k++) { r->rects[4 * k] -= t->scale; r->rects[4 * k + 1] -= t->scale; }
-        render_gl_draw_rects(r->gl, r->rects, n, t->rgba);
+        const int *q = r->rects + 4 * t->rect0;
+        render_blend_rects(r, img, q, t->nrect, t->scale, t->scale, shadow);
+        render_blend_rects(r, img, q, t->nrect, 0, 0, t->rgba);
     }
 }
 
 int render_end(render *r, error *e) {
     assert(r->in_frame);
     render_draw_translucent(r);
-    render_draw_texts(r);
+    for (size_t i = 0; i < r->ntexts; i++)
+        if (!render_text_rects(r, &r->texts[i])) break;
     r->in_frame = 0;
     int ok = render_gl_end(r->gl, e);
     if (ok && r->err.code) ok = error_set(e, r->err.code, "%s", r->err.msg);
@@ -818,10 +865,16 @@ int render_end(render *r, error *e) {
 const unsigned char *render_pixels(render *r, int *stride) {
     assert(r->have_frame);
     if (stride) *stride = 4 * r->w;
-    return render_gl_pixels(r->gl);
+    if (r->pix_valid) return r->pix;
+    if (!r->pix) r->pix = mem_alloc((size_t)r->w * (size_t)r->h * 4);
+    if (!r->pix || !render_read_pixels(r, r->pix)) return NULL;
+    r->pix_valid = 1;
+    return r->pix;
 }
 
 int render_read_pixels(render *r, unsigned char *dst) {
     assert(r->have_frame);
-    return render_gl_read_into(r->gl, dst);
+    if (!render_gl_read_into(r->gl, dst)) return 0;
+    render_composite_texts(r, dst);
+    return 1;
 }

@@ -14,9 +14,10 @@
  *
  * Coordinates are world metres (crashbox is z-up, but nothing here assumes it except the
  * ground, which is the plane z = const). Opaque geometry is drawn as it is submitted; anything
- * with alpha < 1, and all text, is kept and drawn in render_end: translucent items back to
- * front (by distance of their origin from the eye) with blending and without depth writes,
- * then text on top of everything. Lighting: a key light from the upper left of the camera, a
+ * with alpha < 1 is kept and drawn in render_end, back to front (by distance of its centre
+ * from the eye) with blending and without depth writes. Text goes on top of everything: it
+ * is blended into the image on the CPU when the frame is read back (render_pixels,
+ * render_read_pixels), not rasterised. Lighting: a key light from the upper left of the camera, a
  * weaker fill from the lower right and an ambient term, fixed to the camera so that bodies
  * are shaded the same way from any viewpoint. Back faces are culled (meshes must be
  * counter-clockwise seen from outside, as mesh.h promises). No antialiasing.
@@ -188,7 +189,8 @@ long render_frame_triangles(const render *r);
 int render_end(render *r, error *e);
 
 /* The last finished frame: w x h RGBA pixels, top row first, *stride bytes per row (4*w);
- * alpha is 255. Waits for the rasteriser the first time after render_end. Owned by r; valid
+ * alpha is 255; the queued text is blended in. Waits for the rasteriser the first time after
+ * render_end. Owned by r; valid
  * until the next render_begin or render_destroy. NULL if reading the frame back failed (a GL
  * error). */
 const unsigned char *render_pixels(render *r, int *stride);
@@ -233,14 +235,10 @@ void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgb
                           int translucent);
 /* Lit textured square [-half, half]^2 at height z; texture repeats every 2*tile_m. */
 void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m);
-/* Overlay rectangles in pixels (x, y, w, h each; y down from the top), blended, no depth. */
-void render_gl_draw_rects(render_gl *g, const int *rects, int n, const float rgba[4]);
 /* Flushes the frame to the rasteriser; 0 with e set on a GL error. */
 int render_gl_end(render_gl *g, error *e);
-/* The image: w x h RGBA, top row first, 4*w bytes per row (waits for the rasteriser; NULL on
- * a GL error). */
-const unsigned char *render_gl_pixels(render_gl *g);
-/* The same into dst (w*h*4 bytes); 1, or 0 on a GL error. */
+/* The image into dst (w*h*4 bytes): RGBA, top row first, 4*w bytes per row (waits for the
+ * rasteriser); 1, or 0 on a GL error. */
 int render_gl_read_into(render_gl *g, unsigned char *dst);
 
 #endif

@@ -7,7 +7,7 @@
  * Frames are drawn into a framebuffer object (RGBA8 colour, 24-bit depth renderbuffers); the
  * OSMesa window buffer is a 1x1 dummy. render_gl_end only flushes: llvmpipe's rasteriser
  * threads draw the frame while the caller goes on (the next camera's vertex work, the next
- * simulation steps), and render_gl_pixels reads it back with glReadPixels, which waits for
+ * simulation steps), and render_gl_read_into reads it back with glReadPixels, which waits for
  * them. (Drawing into the OSMesa buffer itself would not overlap: OSMesa copies its front
  * buffer at every flush, waiting for the rasteriser.) Rows come out top row first through
  * GL_MESA_pack_invert, or are flipped here where that is missing. The same code runs on an
@@ -42,9 +42,6 @@ struct render_gl {
     GLuint bg_fbo, bg_color, bg_depth;   /* the kept background image (0: none; frames clear) */
     int pack_invert;       /* GL_MESA_pack_invert: glReadPixels gives rows top first */
     int pending;           /* a frame is flushed but not read back yet */
-    unsigned char *buf;    /* w*h*4 bytes: the read-back frame, top row first (render_gl_pixels;
-                              allocated on its first use: render_gl_read_into needs none) */
-    int buf_valid;         /* buf holds the last finished frame */
     int w, h;
     gl_mesh *meshes;
     int nmesh, cap_mesh;
@@ -184,7 +181,6 @@ void render_gl_destroy(render_gl *g) {
         OSMesaDestroyContext(g->ctx);
     }
     mem_free(g->meshes);
-    mem_free(g->buf);
     mem_free(g);
 }
 
@@ -288,7 +284,6 @@ int render_gl_begin(render_gl *g, const double view[16], const double proj[16],
     if (!gl_make_current(g, e)) return 0;
     g->view = view;
     g->proj = proj;
-    g->buf_valid = 0;
     glViewport(0, 0, g->w, g->h);
     glClearColor(bg[0], bg[1], bg[2], 1.0f);
     glDepthMask(GL_TRUE);
@@ -379,35 +374,6 @@ void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m) {
     glDisable(GL_TEXTURE_2D);
 }
 
-void render_gl_draw_rects(render_gl *g, const int *rects, int n, const float rgba[4]) {
-    /* pixel coordinates: x right, y down, origin at the top-left corner of the image */
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glOrtho(0, g->w, g->h, 0, -1, 1);
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glDisable(GL_LIGHTING);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    gl_translucent(1);
-    glColor4fv(rgba);
-    glBegin(GL_QUADS);
-    for (int i = 0; i < n; i++) {
-        const int *q = rects + 4 * i;
-        glVertex2i(q[0], q[1]);
-        glVertex2i(q[0], q[1] + q[3]);
-        glVertex2i(q[0] + q[2], q[1] + q[3]);
-        glVertex2i(q[0] + q[2], q[1]);
-    }
-    glEnd();
-    gl_translucent(0);
-    glEnable(GL_CULL_FACE);
-    glEnable(GL_DEPTH_TEST);
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixd(g->proj);
-    glMatrixMode(GL_MODELVIEW);
-}
-
 int render_gl_end(render_gl *g, error *e) {
     glFlush();   /* the rasteriser threads start on the frame; render_gl_pixels waits */
     g->pending = 1;
@@ -435,12 +401,4 @@ int render_gl_read_into(render_gl *g, unsigned char *dst) {
     if (glGetError() != GL_NO_ERROR) return 0;
     if (!g->pack_invert) gl_flip(g, dst);
     return 1;
-}
-
-const unsigned char *render_gl_pixels(render_gl *g) {
-    if (!g->pending && g->buf_valid) return g->buf;
-    if (!g->buf) g->buf = mem_alloc((size_t)g->w * (size_t)g->h * 4);
-    if (!g->buf) return NULL;
-    g->buf_valid = render_gl_read_into(g, g->buf);
-    return g->buf_valid ? g->buf : NULL;
 }
