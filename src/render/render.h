@@ -156,7 +156,10 @@ void render_draw_id_triangles(render *r, const double *xyz, int nt, unsigned fir
  * translucent). n < 2 draws nothing. */
 void render_draw_lines(render *r, const double *pts, int n, float width_m, const float rgba[4]);
 
-/* Draws the ground (current style) as the plane z = z_m, seen from above only. */
+/* Draws the ground (current style) as the plane z = z_m, seen from above only. With a kept
+ * background (render_keep_background) only where that image is open (nothing drawn into it):
+ * the ground is beyond the kept scene, and a ground that cuts into it is cut off at the box
+ * of its open pixels. */
 void render_draw_ground(render *r, double z_m);
 
 /* Queues text to be drawn on top of the image with the built-in 5x7 font (font.h: ASCII, °,
@@ -219,7 +222,9 @@ int render_gl_add_mesh(render_gl *g, const float *vtx, int nvtx, const unsigned 
 int render_gl_set_ground_texture(render_gl *g, const unsigned char *texels, int size,
                                  int nlevels, error *e);
 /* Keeps a copy of the current image, colour and depth (after render_gl_end), and begins every
- * later frame from it instead of clearing. 0 with e set on a GL error (nothing kept). */
+ * later frame from it instead of clearing; the ground is then drawn only within the box of
+ * the image's open pixels (depth still the far plane's). 0 with e set on a GL error or
+ * when memory runs out (nothing kept). */
 int render_gl_keep_background(render_gl *g, error *e);
 /* Frees the kept image: frames are cleared again. */
 void render_gl_drop_background(render_gl *g);

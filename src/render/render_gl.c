@@ -40,6 +40,9 @@ struct render_gl {
     unsigned char dummy[4];   /* OSMesa's 1x1 window buffer (frames go to the FBO) */
     GLuint fbo, rb_color, rb_depth;
     GLuint bg_fbo, bg_color, bg_depth;   /* the kept background image (0: none; frames clear) */
+    int open[4];           /* with a kept background: the box (x, y, w, h; GL rows, bottom up) of
+                              its open pixels, those nothing was drawn into (depth still the far
+                              plane's); w = 0: none */
     int pack_invert;       /* GL_MESA_pack_invert: glReadPixels gives rows top first */
     int pending;           /* a frame is flushed but not read back yet */
     int w, h;
@@ -255,8 +258,34 @@ static void gl_copy_image(const render_gl *g, GLuint src, GLuint dst) {
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
 }
 
+/* g->open: the bounding box of the current image's pixels whose depth is the cleared far
+ * value (read back once, when the background is kept). 0 when memory runs out. */
+static int gl_find_open(render_gl *g) {
+    float *z = mem_alloc((size_t)g->w * (size_t)g->h * sizeof *z);
+    if (!z) return 0;
+    glPixelStorei(GL_PACK_INVERT_MESA, GL_FALSE);
+    glReadPixels(0, 0, g->w, g->h, GL_DEPTH_COMPONENT, GL_FLOAT, z);
+    if (g->pack_invert) glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
+    int x0 = g->w, y0 = g->h, x1 = -1, y1 = -1;
+    for (int y = 0; y < g->h; y++)
+        for (int x = 0; x < g->w; x++)
+            if (z[(size_t)y * (size_t)g->w + (size_t)x] >= 1.0f) {
+                if (x < x0) x0 = x;
+                if (x > x1) x1 = x;
+                if (y < y0) y0 = y;
+                y1 = y;
+            }
+    mem_free(z);
+    g->open[0] = x1 < 0 ? 0 : x0;
+    g->open[1] = y1 < 0 ? 0 : y0;
+    g->open[2] = x1 < 0 ? 0 : x1 - x0 + 1;
+    g->open[3] = y1 < 0 ? 0 : y1 - y0 + 1;
+    return 1;
+}
+
 int render_gl_keep_background(render_gl *g, error *e) {
     if (!gl_make_current(g, e)) return 0;
+    if (!gl_find_open(g)) return error_set(e, EXIT_INTERNAL, "render: out of memory for the background's depth");
     if (!g->bg_fbo) {
         GLenum st = gl_fbo_create(g->w, g->h, &g->bg_fbo, &g->bg_color, &g->bg_depth);
         glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
@@ -358,6 +387,16 @@ void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgb
 void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m) {
     static const float white[4] = {1, 1, 1, 1};
     double t = half / (2 * tile_m);   /* texture period: two tiles */
+    /* with a kept background, the ground shows only where that image is open (its depth the
+       far plane's, e.g. through a vehicle's windows): outside the box of those pixels llvmpipe
+       would only reject it, pixel by pixel, by the depth test (make run's on-board camera:
+       2.2 ms of rasteriser CPU a frame for the ground, most of it rejected; its open box is
+       the upper 344 of 720 rows) */
+    if (g->bg_fbo) {
+        if (g->open[2] == 0) return;
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(g->open[0], g->open[1], g->open[2], g->open[3]);
+    }
     glLoadMatrixd(g->view);
     glEnable(GL_LIGHTING);
     glEnable(GL_TEXTURE_2D);
@@ -372,6 +411,7 @@ void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m) {
     glEnd();
     glBindTexture(GL_TEXTURE_2D, 0);
     glDisable(GL_TEXTURE_2D);
+    glDisable(GL_SCISSOR_TEST);
 }
 
 int render_gl_end(render_gl *g, error *e) {
