@@ -42,6 +42,7 @@ typedef struct camera {
                                             the frame position_m is given in (surface_mesh_pose) */
     unsigned char kept[MODEL_MAX_SURFACES];   /* 1: surface i is in the renderer's kept
                                                  background (keep_rigid), not drawn per frame */
+    int has_kept;            /* the renderer keeps a background image (keep_rigid) */
 } camera;
 
 struct frames {
@@ -240,6 +241,7 @@ static int keep_rigid(frames *f, camera *c, error *e) {
     }
     if (!render_end(c->r, e)) return 0;
     if (n > 0 && !render_keep_background(c->r, e)) return 0;
+    c->has_kept = n > 0;
     return 1;
 }
 
@@ -466,12 +468,16 @@ static int eye_inside_vehicle(const frames *f, const state *s, const double eye[
 /* One frame. Opaque meshes go roughly front to back, so that llvmpipe's depth test rejects
  * what is hidden before it is shaded (the rasteriser is most of a frame's CPU time): from
  * outside the car its shell first, then the occupants, then the interior; from inside the
- * occupants, the interior, then the shell; the ground, which fills much of the image and is
- * textured, last of all. */
+ * occupants, the interior, then the shell. The ground, which fills much of the image and is
+ * textured, goes first where the frame starts from a clear (it then stands in for the clear
+ * on the rows it covers: render_draw_ground), else last (a vehicle-mounted camera's kept
+ * cabin hides most of it). */
 static int draw(frames *f, camera *c, const state *s, const char *label, error *e) {
     const model *m = f->m;
     render_camera rc = camera_now(c, s);
+    double ground_z = s->drop.bed ? s->drop.bed_top_z : f->ground_z;   /* the rig's roadbed */
     if (!render_begin(c->r, &rc, e)) return 0;
+    if (m->frames.ground && !c->has_kept) render_draw_ground(c->r, ground_z);
     if (eye_inside_vehicle(f, s, rc.eye)) {
         draw_segments(f, c, s);
         draw_surfaces(f, c, s, 0);
@@ -498,7 +504,7 @@ static int draw(frames *f, camera *c, const state *s, const char *label, error *
         int n = restraint_tether_polyline(s->rs, t, f->pts, RESTRAINT_MAX_POINTS);
         render_draw_lines(c->r, f->pts, n, 0.03f, strap_color);
     }
-    if (m->frames.ground) render_draw_ground(c->r, s->drop.bed ? s->drop.bed_top_z : f->ground_z);   /* the rig's roadbed */
+    if (m->frames.ground && c->has_kept) render_draw_ground(c->r, ground_z);
     render_text(c->r, 16, 14, label, 2, white);
     f->triangles += render_frame_triangles(c->r);
     return render_end(c->r, e);
