@@ -43,7 +43,7 @@ load=$(cut -d' ' -f1 /proc/loadavg)
     echo "wall_s,step_loop_wall_s,outside_loop_wall_s,frames,peak_rss_KiB,load_average,cpu_process_s,cpu_main_thread_s,cpu_frames_draw_s,cpu_frames_submit_s,cpu_frames_encode_s,cpu_rasteriser_s" > out/bench/make_run.csv
     echo "$1,$loop,$outside,$(val $s frames),$2,$load,$(cpu $s process),$(cpu $s main_thread),$(cpu $s frames_draw),$(cpu $s frames_submit),$(cpu $s frames_encode),$(cpu $s rasteriser_threads)" >> out/bench/make_run.csv
     printf 'make run (rollover_48kmh_aware as shipped): %s frames, wall %s s (step loop %.2f s, start-up and closing %s s), peak %.0f MB, load average %s\n' "$(val $s frames)" "$1" "$loop" "$outside" "$(awk -v k="$2" 'BEGIN { print k * 1024 / 1e6 }')" "$load"
-    printf '  CPU s: process %s = main thread %s (of which drawing %s, PNG rows %s) + PNG writers %s + rasteriser threads %s\n' \
+    printf '  CPU s: process %s = simulation thread %s + render thread (drawing %s, read-back and PNG rows %s) + PNG writers %s + rasteriser threads %s\n' \
       "$(cpu $s process)" "$(cpu $s main_thread)" "$(cpu $s frames_draw)" "$(cpu $s frames_submit)" "$(cpu $s frames_encode)" "$(cpu $s rasteriser_threads)"; }
 # Time step: the first major head contact of the rollover at h and h/2.
 echo "dt_s,first_major_time_s,first_major_peak_N,real_time_factor" > out/bench/timestep.csv.tmp

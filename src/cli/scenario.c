@@ -328,7 +328,9 @@ static int write_summary(run_ctx *c, const char *status, const char *message, er
     json_knum(&w, "frames_draw", c->ftime.draw_cpu_s);
     json_knum(&w, "frames_submit", c->ftime.submit_cpu_s);
     json_knum(&w, "frames_encode", c->ftime.encode_cpu_s);
-    json_knum(&w, "rasteriser_threads", cpu_all - cpu_main - c->ftime.encode_cpu_s);
+    json_knum(&w, "frames_record", c->ftime.record_cpu_s);
+    /* the render thread's CPU is its drawing and its read-back and submit */
+    json_knum(&w, "rasteriser_threads", cpu_all - cpu_main - c->ftime.encode_cpu_s - c->ftime.draw_cpu_s - c->ftime.submit_cpu_s);
     json_end(&w);
     json_knum(&w, "peak_rss_MB", peak_rss_mb());
     json_knum(&w, "largest_penetration_m", s->max_penetration);

@@ -1,7 +1,10 @@
 /* frames.c — see frames.h. */
 #include "render/frames.h"
 
+#include <malloc.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -21,6 +24,35 @@
 #define FRAMES_ARROW_M_PER_N 1e-4       /* force arrows: 0.1 m per kN */
 #define FRAMES_TENSION_RED_N 10000.0    /* belt colour scale: red at this tension and above */
 #define FRAMES_LABEL_MIN_N 1.0          /* head contacts below this force (N) are left out of the label */
+#define FRAMES_JOBS 4                   /* frames recorded ahead of the render thread */
+#define FRAMES_PATH_MAX 1400
+
+/* A frame recorded on the simulation thread (frames_capture) and drawn on the render thread:
+ * the camera, every mesh draw and ribbon with its pose and colour, the ground and the label.
+ * Arrays sized at creation for the model (job_alloc). */
+typedef struct job_mesh {
+    int id;                  /* the camera renderer's mesh id */
+    double pos[3], R[9];     /* render_draw_mesh's pose */
+    float rgba[4];
+} job_mesh;
+
+typedef struct job_line {
+    int off, n;              /* points pts[3 off .. 3 (off + n)) */
+    float width_m;
+    float rgba[4];
+} job_line;
+
+typedef struct job {
+    int cam;                 /* camera index */
+    render_camera rc;
+    int ground;              /* draw the ground at ground_z */
+    double ground_z;
+    job_mesh *mesh; int nmesh, cap_mesh;
+    job_line *line; int nline, cap_line;
+    double *pts; int npts, cap_pts;
+    char label[FRAMES_LABEL_MAX];
+    char path[FRAMES_PATH_MAX];
+} job;
 
 /* A compiled camera (engine/model.h: camera_model, from user/cameracfg.c) and what the run
  * keeps for it. */
@@ -31,7 +63,7 @@ typedef struct camera {
     long submitted;          /* frames handed to the writer */
     render *r;               /* this camera's renderer (owned) */
     int pending;             /* a frame is drawn (flushed to the rasteriser), not yet written */
-    char pending_path[1400]; /* its file */
+    char pending_path[FRAMES_PATH_MAX]; /* its file */
     int seg_mesh0;           /* mesh id of segment 0 in r */
     int surf_mesh[MODEL_MAX_SURFACES];   /* mesh id per surface, -1: not drawn as a mesh */
     unsigned char *seen;     /* find_visible, until upload: 1 per triangle of the rigid surfaces
@@ -51,7 +83,9 @@ struct frames {
     int ncam;
     camera cam[FRAMES_MAX_CAMERAS];
     long total;
-    double draw_cpu_s, submit_cpu_s;   /* simulation thread's CPU in draw and submit, s */
+    double draw_cpu_s, submit_cpu_s;   /* render thread's CPU in drawing and in the read-back and
+                                          submit, s */
+    double record_cpu_s;               /* simulation thread's CPU recording the frames, s */
     long triangles;                    /* mesh triangles drawn (frames_timing) */
     int have_ext;            /* the vehicle has exterior render meshes, bounded by: */
     double ext_lo[3], ext_hi[3];   /* their box, vehicle frame, m */
@@ -63,7 +97,24 @@ struct frames {
     double ground_z;
     double pts[3 * RESTRAINT_MAX_POINTS];
     char text[FRAMES_LABEL_MAX];
+
+    /* The render thread: it draws the recorded frames (jobs) and reads them back while the
+       simulation steps on, so that the step loop waits only when FRAMES_JOBS frames are
+       queued. The jobs form a ring: [qhead, qhead + qcount) are queued (the render thread
+       reads the oldest, and frees it when drawn), the rest free. Under mu: qhead, qcount,
+       stop, failed, err. The renderers, the writer, px and the timing fields belong to the
+       render thread while it runs. */
+    job jobs[FRAMES_JOBS];
+    pthread_t thread;
+    int thread_on;
+    pthread_mutex_t mu;
+    pthread_cond_t queued, freed;
+    int qhead, qcount, stop, failed;
+    error err;
 };
+
+static int job_alloc(const model *m, job *j);
+static int render_thread_start(frames *f, error *e);
 
 static const float white[4] = {1, 1, 1, 1};
 static const float belt_color[4] = {0.95f, 0.45f, 0.05f, 1};    /* orange webbing */
@@ -255,6 +306,11 @@ static void frames_free_lod(frames *f) {
 frames *frames_create(const model *m, const frames_opts *o, error *e) {
     const frames_model *fm = &m->frames;
     if ((o && o->disabled) || !fm->on || fm->ncam == 0) return NULL;
+    /* Mesa allocates in the draw calls, on the render thread: in a malloc arena of its own
+       that was 2.5 MB more peak RSS for make run (149.5 against 147.0-147.4 MB with
+       MALLOC_ARENA_MAX 1 or 2; target 150 MB), so the threads started from here on (llvmpipe's,
+       the writers, the render thread) share one arena besides the main one (glibc's mallopt) */
+    mallopt(M_ARENA_MAX, 2);
     frames *f = mem_calloc(1, sizeof *f);
     if (!f) { error_set(e, EXIT_INTERNAL, "out of memory"); return NULL; }
     f->m = m;
@@ -311,6 +367,9 @@ frames *frames_create(const model *m, const frames_opts *o, error *e) {
     frames_free_lod(f);   /* every camera has its copy */
     f->fw = framewriter_create(maxw, maxh, FRAMES_WRITER_BUFFERS, e);
     if (!f->fw) goto fail;
+    for (int k = 0; k < FRAMES_JOBS; k++)
+        if (!job_alloc(m, &f->jobs[k])) { error_set(e, EXIT_INTERNAL, "out of memory"); goto fail; }
+    if (!render_thread_start(f, e)) goto fail;
     return f;
 fail:
     frames_abort(f);
@@ -377,7 +436,9 @@ static void tension_color(double T, float col[4]) {
 /* Occupant o's head-contact force as an arrow ending at the contact point (the force pushes
  * the head: the arrow points along it, into the head), FRAMES_ARROW_M_PER_N long per newton;
  * the head is a ribbon with two barbs 25 % of the length. Nothing without contact. */
-static void force_arrow(camera *c, const state *s, int o) {
+static void job_line_add(job *j, const double *pts, int n, float width_m, const float rgba[4]);
+
+static void force_arrow(job *j, const state *s, int o) {
     static const float arrow_color[4] = {1.0f, 0.15f, 0.15f, 1};
     double F = s->head_force[o];
     if (!(F > 0)) return;
@@ -385,7 +446,7 @@ static void force_arrow(camera *c, const state *s, int o) {
     double d[3] = {fw[0] / F, fw[1] / F, fw[2] / F}, len = F * FRAMES_ARROW_M_PER_N;
     double shaft[6];
     for (int k = 0; k < 3; k++) { shaft[k] = tip[k] - len * d[k]; shaft[3 + k] = tip[k]; }
-    render_draw_lines(c->r, shaft, 2, 0.03f, arrow_color);
+    job_line_add(j, shaft, 2, 0.03f, arrow_color);
     /* barbs: back from the tip, tilted 30 deg in the plane of d and the vehicle's up */
     double up[3], side[3], a[3] = {0, 0, 1};
     vec_cross(d, a, side);
@@ -398,7 +459,7 @@ static void force_arrow(camera *c, const state *s, int o) {
             barb[k] = tip[k] - 0.25 * len * (0.866 * d[k] + sgn * 0.5 * up[k] / nu);
             barb[3 + k] = tip[k];
         }
-        render_draw_lines(c->r, barb, 2, 0.03f, arrow_color);
+        job_line_add(j, barb, 2, 0.03f, arrow_color);
     }
 }
 
@@ -429,8 +490,34 @@ static void surface_mesh_pose(const camera *c, const state *s, int i, double pos
     rot_mul(s->veh_R, Rt, R);
 }
 
+/* ---------------------------------------------------------------------------------------
+ * Recording a frame (simulation thread)
+ * --------------------------------------------------------------------------------------- */
+
+/* Adds a mesh draw to j (its arrays hold every segment and surface: job_alloc). */
+static void job_mesh_add(job *j, int id, const double pos[3], const double R[9], const float rgba[4]) {
+    if (j->nmesh >= j->cap_mesh) return;
+    job_mesh *m = &j->mesh[j->nmesh++];
+    m->id = id;
+    memcpy(m->pos, pos, sizeof m->pos);
+    memcpy(m->R, R, sizeof m->R);
+    memcpy(m->rgba, rgba, sizeof m->rgba);
+}
+
+/* Adds a ribbon through pts[0 .. n) to j (room for every belt section, tether and arrow). */
+static void job_line_add(job *j, const double *pts, int n, float width_m, const float rgba[4]) {
+    if (n < 2 || j->nline >= j->cap_line || j->npts + n > j->cap_pts) return;
+    job_line *l = &j->line[j->nline++];
+    l->off = j->npts;
+    l->n = n;
+    l->width_m = width_m;
+    memcpy(l->rgba, rgba, sizeof l->rgba);
+    memcpy(j->pts + 3 * (size_t)j->npts, pts, 3 * (size_t)n * sizeof *pts);
+    j->npts += n;
+}
+
 /* The surfaces of one kind (exterior: the vehicle's outside, or everything else). */
-static void draw_surfaces(frames *f, camera *c, const state *s, int exterior) {
+static void draw_surfaces(frames *f, camera *c, job *j, const state *s, int exterior) {
     const model *m = f->m;
     for (int i = 0; i < m->nsurf; i++) {
         /* colour alpha 0: collision only (e.g. the exterior boxes the body shell draws) */
@@ -438,18 +525,18 @@ static void draw_surfaces(frames *f, camera *c, const state *s, int exterior) {
         double pos[3], R[9];
         surface_mesh_pose(c, s, i, pos, R);
         float col[4] = {m->surf[i].color[0], m->surf[i].color[1], m->surf[i].color[2], m->surf[i].color[3] * (float)m->frames.vehicle_alpha};
-        render_draw_mesh(c->r, c->surf_mesh[i], pos, R, col);
+        job_mesh_add(j, c->surf_mesh[i], pos, R, col);
     }
 }
 
-static void draw_segments(frames *f, camera *c, const state *s) {
+static void draw_segments(frames *f, camera *c, job *j, const state *s) {
     const model *m = f->m;
     for (int i = 0; i < m->nseg; i++) {
         double R[9];
         body_rot(s->body[i], R);
         const dReal *p = dBodyGetPosition(s->body[i]);
         double pos[3] = {p[0], p[1], p[2]};
-        render_draw_mesh(c->r, c->seg_mesh0 + i, pos, R, m->seg[i].color);
+        job_mesh_add(j, c->seg_mesh0 + i, pos, R, m->seg[i].color);
     }
 }
 
@@ -472,40 +559,73 @@ static int eye_inside_vehicle(const frames *f, const state *s, const double eye[
  * textured, goes first where the frame starts from a clear (it then stands in for the clear
  * on the rows it covers: render_draw_ground), else last (a vehicle-mounted camera's kept
  * cabin hides most of it). */
-static int draw(frames *f, camera *c, const state *s, const char *label, error *e) {
+static void record(frames *f, camera *c, job *j, const state *s, const char *label) {
     const model *m = f->m;
-    render_camera rc = camera_now(c, s);
-    double ground_z = s->drop.bed ? s->drop.bed_top_z : f->ground_z;   /* the rig's roadbed */
-    if (!render_begin(c->r, &rc, e)) return 0;
-    if (m->frames.ground && !c->has_kept) render_draw_ground(c->r, ground_z);
-    if (eye_inside_vehicle(f, s, rc.eye)) {
-        draw_segments(f, c, s);
-        draw_surfaces(f, c, s, 0);
-        draw_surfaces(f, c, s, 1);
+    j->cam = (int)(c - f->cam);
+    j->rc = camera_now(c, s);
+    j->nmesh = j->nline = j->npts = 0;
+    if (eye_inside_vehicle(f, s, j->rc.eye)) {
+        draw_segments(f, c, j, s);
+        draw_surfaces(f, c, j, s, 0);
+        draw_surfaces(f, c, j, s, 1);
     } else {
-        draw_surfaces(f, c, s, 1);
-        draw_segments(f, c, s);
-        draw_surfaces(f, c, s, 0);
+        draw_surfaces(f, c, j, s, 1);
+        draw_segments(f, c, j, s);
+        draw_surfaces(f, c, j, s, 0);
     }
     /* belts and tethers as webbing ribbons (optionally one colour per section by tension) */
     for (int b = 0; s->rs && b < m->nbelt; b++) {
         int n = restraint_polyline(s->rs, b, f->pts, RESTRAINT_MAX_POINTS);
         if (n > RESTRAINT_MAX_POINTS) n = RESTRAINT_MAX_POINTS;
-        if (!c->cm->belt_tension) { render_draw_lines(c->r, f->pts, n, 0.048f, belt_color); continue; }
+        if (!c->cm->belt_tension) { job_line_add(j, f->pts, n, 0.048f, belt_color); continue; }
         for (int i = 0; i + 1 < n; i++) {
             float col[4];
             tension_color(restraint_belt_tension(s->rs, b, i), col);
-            render_draw_lines(c->r, f->pts + 3 * i, 2, 0.048f, col);
+            job_line_add(j, f->pts + 3 * i, 2, 0.048f, col);
         }
     }
     if (c->cm->force_arrow)
-        for (int o = 0; o < m->nocc; o++) force_arrow(c, s, o);
+        for (int o = 0; o < m->nocc; o++) force_arrow(j, s, o);
     for (int t = 0; s->rs && t < m->ntether; t++) {
         int n = restraint_tether_polyline(s->rs, t, f->pts, RESTRAINT_MAX_POINTS);
-        render_draw_lines(c->r, f->pts, n, 0.03f, strap_color);
+        if (n > RESTRAINT_MAX_POINTS) n = RESTRAINT_MAX_POINTS;
+        job_line_add(j, f->pts, n, 0.03f, strap_color);
     }
-    if (m->frames.ground && c->has_kept) render_draw_ground(c->r, ground_z);
-    render_text(c->r, 16, 14, label, 2, white);
+    j->ground = m->frames.ground;
+    j->ground_z = s->drop.bed ? s->drop.bed_top_z : f->ground_z;   /* the rig's roadbed */
+    snprintf(j->label, sizeof j->label, "%s", label);
+}
+
+/* Arrays of a job for every segment and surface, every belt section, tether and arrow. 0 when
+ * memory runs out. */
+static int job_alloc(const model *m, job *j) {
+    j->cap_mesh = m->nseg + m->nsurf;
+    j->cap_line = m->nbelt * (RESTRAINT_MAX_POINTS - 1) + m->ntether + 3 * m->nocc;
+    j->cap_pts = 2 * m->nbelt * RESTRAINT_MAX_POINTS + m->ntether * RESTRAINT_MAX_POINTS + 6 * m->nocc;
+    j->mesh = mem_alloc((size_t)(j->cap_mesh + 1) * sizeof *j->mesh);
+    j->line = mem_alloc((size_t)(j->cap_line + 1) * sizeof *j->line);
+    j->pts = mem_alloc(3 * (size_t)(j->cap_pts + 1) * sizeof *j->pts);
+    return j->mesh && j->line && j->pts;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Drawing and writing (render thread)
+ * --------------------------------------------------------------------------------------- */
+
+/* Draws recorded frame j with its camera's renderer and leaves it rasterising. */
+static int replay(frames *f, const job *j, error *e) {
+    camera *c = &f->cam[j->cam];
+    if (!render_begin(c->r, &j->rc, e)) return 0;
+    for (int i = 0; i < j->nmesh; i++) {
+        const job_mesh *m = &j->mesh[i];
+        render_draw_mesh(c->r, m->id, m->pos, m->R, m->rgba);
+    }
+    for (int i = 0; i < j->nline; i++) {
+        const job_line *l = &j->line[i];
+        render_draw_lines(c->r, j->pts + 3 * (size_t)l->off, l->n, l->width_m, l->rgba);
+    }
+    if (j->ground) render_draw_ground(c->r, j->ground_z);
+    render_text(c->r, 16, 14, j->label, 2, white);
     f->triangles += render_frame_triangles(c->r);
     return render_end(c->r, e);
 }
@@ -532,15 +652,109 @@ static int collect(frames *f, camera *c, error *e) {
     return 1;
 }
 
-/* Draws a frame of camera c (after writing its previous one) and leaves it rasterising: it is
- * written by the camera's next capture or by frames_finish. */
-static int capture_one(frames *f, camera *c, const state *s, const char *file, const char *label, error *e) {
+/* Draws recorded frame j (after writing its camera's previous one) and leaves it rasterising:
+ * it is written by the camera's next frame or when the thread stops. */
+static int draw_job(frames *f, const job *j, error *e) {
+    camera *c = &f->cam[j->cam];
     if (!collect(f, c, e)) return 0;
     double c0 = frames_thread_cpu_s();
-    if (!draw(f, c, s, label, e)) return 0;
+    if (!replay(f, j, e)) return 0;
     f->draw_cpu_s += frames_thread_cpu_s() - c0;
-    snprintf(c->pending_path, sizeof c->pending_path, "%s/frames/%s/%s.png", f->od->work, c->cm->name, file);
+    memcpy(c->pending_path, j->path, sizeof c->pending_path);
     c->pending = 1;
+    return 1;
+}
+
+/* The render thread: draws the queued jobs in order (after the first failure it only frees
+ * them), then writes every camera's last frame and lets go of the renderers' contexts. */
+static void *render_main(void *arg) {
+    frames *f = arg;
+    pthread_mutex_lock(&f->mu);
+    for (;;) {
+        while (f->qcount == 0 && !f->stop) pthread_cond_wait(&f->queued, &f->mu);
+        if (f->qcount == 0) break;
+        const job *j = &f->jobs[f->qhead];
+        int skip = f->failed;
+        pthread_mutex_unlock(&f->mu);
+        error e = {0, {0}};
+        int ok = skip || draw_job(f, j, &e);
+        pthread_mutex_lock(&f->mu);
+        if (!ok && !f->failed) { f->failed = 1; f->err = e; }
+        f->qhead = (f->qhead + 1) % FRAMES_JOBS;
+        f->qcount--;
+        pthread_cond_signal(&f->freed);
+    }
+    int skip = f->failed;
+    pthread_mutex_unlock(&f->mu);
+    error e = {0, {0}};
+    int ok = 1;
+    for (int k = 0; k < f->ncam && ok && !skip; k++) ok = collect(f, &f->cam[k], &e);
+    for (int k = 0; k < f->ncam; k++) render_release(f->cam[k].r);
+    pthread_mutex_lock(&f->mu);
+    if (!ok && !f->failed) { f->failed = 1; f->err = e; }
+    pthread_mutex_unlock(&f->mu);
+    return NULL;
+}
+
+/* Starts the render thread (signals blocked in it: handlers run on the caller's). */
+static int render_thread_start(frames *f, error *e) {
+    pthread_mutex_init(&f->mu, NULL);
+    pthread_cond_init(&f->queued, NULL);
+    pthread_cond_init(&f->freed, NULL);
+    for (int k = 0; k < f->ncam; k++) render_release(f->cam[k].r);
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    int rc = pthread_create(&f->thread, NULL, render_main, f);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    if (rc != 0) {
+        pthread_cond_destroy(&f->freed);
+        pthread_cond_destroy(&f->queued);
+        pthread_mutex_destroy(&f->mu);
+        return error_set(e, EXIT_INTERNAL, "frames: cannot start the render thread");
+    }
+    f->thread_on = 1;
+    return 1;
+}
+
+/* Stops the render thread once it has drawn and written everything queued. 1, or 0 with e set
+ * to its first failure. */
+static int render_thread_stop(frames *f, error *e) {
+    if (!f->thread_on) return 1;
+    pthread_mutex_lock(&f->mu);
+    f->stop = 1;
+    pthread_cond_signal(&f->queued);
+    pthread_mutex_unlock(&f->mu);
+    pthread_join(f->thread, NULL);
+    f->thread_on = 0;
+    pthread_cond_destroy(&f->freed);
+    pthread_cond_destroy(&f->queued);
+    pthread_mutex_destroy(&f->mu);
+    if (f->failed) return error_set(e, f->err.code, "%s", f->err.msg);
+    return 1;
+}
+
+/* Records a frame of camera c at state s for the render thread, waiting while FRAMES_JOBS
+ * frames are queued. 0 with e set once the render thread has failed. */
+static int capture_one(frames *f, camera *c, const state *s, const char *file, const char *label, error *e) {
+    pthread_mutex_lock(&f->mu);
+    while (f->qcount == FRAMES_JOBS && !f->failed) pthread_cond_wait(&f->freed, &f->mu);
+    if (f->failed) {
+        error_set(e, f->err.code, "%s", f->err.msg);
+        pthread_mutex_unlock(&f->mu);
+        return 0;
+    }
+    job *j = &f->jobs[(f->qhead + f->qcount) % FRAMES_JOBS];
+    pthread_mutex_unlock(&f->mu);
+    /* the slot is free: the render thread touches only queued ones */
+    double c0 = frames_thread_cpu_s();
+    record(f, c, j, s, label);
+    snprintf(j->path, sizeof j->path, "%s/frames/%s/%s.png", f->od->work, c->cm->name, file);
+    f->record_cpu_s += frames_thread_cpu_s() - c0;
+    pthread_mutex_lock(&f->mu);
+    f->qcount++;
+    pthread_cond_signal(&f->queued);
+    pthread_mutex_unlock(&f->mu);
     return 1;
 }
 
@@ -606,8 +820,7 @@ int frames_snapshot(frames *f, const state *s, const char *name, error *e) {
 int frames_finish(frames *f, frames_timing *t, error *e) {
     if (t) memset(t, 0, sizeof *t);
     if (!f) return 1;
-    int ok = 1;
-    for (int k = 0; k < f->ncam && ok && f->fw; k++) ok = collect(f, &f->cam[k], e);
+    int ok = render_thread_stop(f, e);
     if (f->fw) {
         framewriter_stats st;
         error fe = {0, {0}};
@@ -618,6 +831,7 @@ int frames_finish(frames *f, frames_timing *t, error *e) {
         for (int k = 0; t && k < f->ncam; k++) t->frames += f->cam[k].submitted;
         if (t) {
             t->draw_cpu_s = f->draw_cpu_s;
+            t->record_cpu_s = f->record_cpu_s;
             t->submit_cpu_s = f->submit_cpu_s;
             t->encode_cpu_s = st.encode_cpu_s;
             t->triangles = f->triangles;
@@ -631,6 +845,7 @@ int frames_finish(frames *f, frames_timing *t, error *e) {
         f->cam[k].seen = NULL;
     }
     frames_free_lod(f);
+    for (int k = 0; k < FRAMES_JOBS; k++) MEM_FREE(f->jobs[k].mesh, f->jobs[k].line, f->jobs[k].pts);
     mem_free(f->px);
     mem_free(f);
     return ok;

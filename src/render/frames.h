@@ -5,7 +5,9 @@
  * keys: mount auto, a side view that follows a moving vehicle or sled); nothing here reads the
  * configuration. Cameras of one
  * image size share a renderer; every camera's frames go to one pool of PNG writer threads
- * (framewriter.h). Frames are taken at the camera's frame rate (every `output.frames_every`-th
+ * (framewriter.h). Frames are recorded on the caller's (simulation) thread and drawn, read
+ * back and handed to the writers on a render thread of their own, up to FRAMES_JOBS (4)
+ * frames behind, so the step loop goes on while they rasterise. Frames are taken at the camera's frame rate (every `output.frames_every`-th
  * of them) from output time 0, written to
  *     <output>/frames/<camera>/frame_000000.png, frame_000001.png, ...
  * (zero-padded, in time order; frame i is at t = i·every/fps), with a label (frames_label) and
@@ -57,8 +59,10 @@ int frames_vehicle_rolls(const model *m);
 /* Where the frames' CPU time went (load-independent, unlike wall time), s. */
 typedef struct frames_timing {
     long frames;            /* frames written */
-    double draw_cpu_s;      /* simulation thread drawing: GL calls, vertex work, read-back */
-    double submit_cpu_s;    /* simulation thread converting frames into PNG rows for the writers */
+    double draw_cpu_s;      /* render thread drawing: GL calls, vertex work */
+    double submit_cpu_s;    /* render thread reading frames back and converting them into PNG
+                               rows for the writers */
+    double record_cpu_s;    /* simulation thread recording the frames for the render thread */
     double encode_cpu_s;    /* writer threads compressing and writing the PNGs */
     long triangles;         /* mesh triangles drawn, every frame and camera (after culling and
                                levels of detail) */

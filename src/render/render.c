@@ -542,6 +542,12 @@ void render_draw_id_triangles(render *r, const double *xyz, int nt, unsigned fir
 
 long render_frame_triangles(const render *r) { return r->frame_tris; }
 
+void render_release(render *r) {
+    if (!r) return;
+    assert(!r->in_frame);
+    render_gl_release(r->gl);
+}
+
 int render_keep_background(render *r, error *e) {
     assert(r->have_frame && !r->in_frame);
     return render_gl_keep_background(r->gl, e);

@@ -30,7 +30,8 @@
  * Memory: meshes are copied to the backend once; frames allocate nothing once the per-frame
  * lists have grown to the scene's size (first frame). Threads: a render must be used by one
  * thread at a time (the GL context is bound to the calling thread in render_begin /
- * render_add_mesh, render_pixels); different renders may live in different threads. In one
+ * render_add_mesh, render_pixels; render_release lets go of it before another thread takes
+ * over); different renders may live in different threads. In one
  * thread, end a frame (render_end) before touching another render; several renders may have
  * ended frames rasterising at once (frames.c draws one camera while another's rasterises).
  */
@@ -185,6 +186,10 @@ int render_keep_background(render *r, error *e);
 /* Drops the kept background: frames are cleared again. */
 void render_drop_background(render *r);
 
+/* Lets go of the GL context in the calling thread (outside a frame), so that another thread
+ * may use r next (frames.c hands its renderers to a render thread). NULL is ignored. */
+void render_release(render *r);
+
 /* Triangles of the meshes drawn in the current or last frame (after culling and levels). */
 long render_frame_triangles(const render *r);
 
@@ -231,6 +236,8 @@ int render_gl_set_ground_texture(render_gl *g, const unsigned char *texels, int 
 int render_gl_keep_background(render_gl *g, error *e);
 /* Frees the kept image: frames are cleared again. */
 void render_gl_drop_background(render_gl *g);
+/* Unbinds the context from the calling thread. */
+void render_gl_release(render_gl *g);
 int render_gl_begin(render_gl *g, const double view[16], const double proj[16],
                     const float bg[4], error *e);
 /* Lit mesh with model matrix. translucent: blend, no depth writes. */

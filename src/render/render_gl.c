@@ -309,6 +309,11 @@ void render_gl_drop_background(render_gl *g) {
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
 }
 
+void render_gl_release(render_gl *g) {
+    (void)g;
+    OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+}
+
 int render_gl_begin(render_gl *g, const double view[16], const double proj[16],
                     const float bg[4], error *e) {
     if (!gl_make_current(g, e)) return 0;
