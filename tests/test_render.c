@@ -286,51 +286,6 @@ TEST(render_ground_checker) {
     render_destroy(r);
 }
 
-/* A ground drawn first stands in for the clear on the rows it covers (render_draw_ground):
- * the frame is the one drawn with the ground last, to the byte, after a frame that left
- * other colours and depths everywhere (nothing of it may show through), with the sky cleared
- * and the part of the cube below the ground hidden. */
-TEST(render_ground_first_replaces_the_clear) {
-    render *r = setup();
-    REQUIRE(r);
-    error e = {0, {0}};
-    const double eye[3] = {0.4, -5, 1.2}, target[3] = {0, 0, 0.3}, up[3] = {0, 0, 1};
-    render_camera cam = render_camera_look_at(eye, target, up, 40);
-    const double near_pos[3] = {0, -4, 1.2}, origin[3] = {0, 0, 0};
-    static unsigned char first[W * H * 4], last[W * H * 4];
-    for (int pass = 0; pass < 2; pass++) {
-        /* a frame that fills the view with red at a small depth */
-        REQUIRE(render_begin(r, &cam, &e));
-        render_draw_mesh(r, 0, near_pos, NULL, RED);
-        REQUIRE(render_end(r, &e));
-        REQUIRE(render_pixels(r, NULL) != NULL);
-        REQUIRE(render_begin(r, &cam, &e));
-        if (pass == 0) render_draw_ground(r, 0.0);
-        render_draw_mesh(r, 0, origin, NULL, BLUE);   /* half below the ground */
-        if (pass == 1) render_draw_ground(r, 0.0);
-        REQUIRE(render_end(r, &e));
-        const unsigned char *img = render_pixels(r, NULL);
-        REQUIRE(img);
-        memcpy(pass == 0 ? first : last, img, sizeof first);
-    }
-    int differ = 0, red = 0;
-    for (int i = 0; i < W * H; i++) {
-        differ += memcmp(first + 4 * i, last + 4 * i, 4) != 0;
-        red += is_red(first + 4 * i);
-    }
-    CHECK(differ == 0);
-    CHECK(red == 0);
-    /* the cube's upper half shows, its lower half is under the ground: blue above the middle
-       of its image only */
-    double cx, cy;
-    int blue = find(first, is_blue, &cx, &cy);
-    CHECK(blue > 50);
-    const unsigned char *sky = px(first, W / 2, 0), *ground = px(first, W / 2, H - 1);
-    CHECK(sky[0] == 41 && sky[1] == 46 && sky[2] == 56);   /* the background, 0.16/0.18/0.22 */
-    CHECK(ground[0] > 80);                                  /* a lit grey square */
-    render_destroy(r);
-}
-
 /* A belt line across the view is drawn unlit in its own colour, about width_m wide. */
 TEST(render_lines_draw_ribbon) {
     render *r = setup();

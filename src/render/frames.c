@@ -74,7 +74,6 @@ typedef struct camera {
                                             the frame position_m is given in (surface_mesh_pose) */
     unsigned char kept[MODEL_MAX_SURFACES];   /* 1: surface i is in the renderer's kept
                                                  background (keep_rigid), not drawn per frame */
-    int has_kept;            /* the renderer keeps a background image (keep_rigid) */
 } camera;
 
 struct frames {
@@ -292,7 +291,6 @@ static int keep_rigid(frames *f, camera *c, error *e) {
     }
     if (!render_end(c->r, e)) return 0;
     if (n > 0 && !render_keep_background(c->r, e)) return 0;
-    c->has_kept = n > 0;
     return 1;
 }
 
@@ -555,10 +553,8 @@ static int eye_inside_vehicle(const frames *f, const state *s, const double eye[
 /* One frame. Opaque meshes go roughly front to back, so that llvmpipe's depth test rejects
  * what is hidden before it is shaded (the rasteriser is most of a frame's CPU time): from
  * outside the car its shell first, then the occupants, then the interior; from inside the
- * occupants, the interior, then the shell. The ground, which fills much of the image and is
- * textured, goes first where the frame starts from a clear (it then stands in for the clear
- * on the rows it covers: render_draw_ground), else last (a vehicle-mounted camera's kept
- * cabin hides most of it). */
+ * occupants, the interior, then the shell; the ground, which fills much of the image and is
+ * textured, last of all. Recorded into job j for the render thread (replay). */
 static void record(frames *f, camera *c, job *j, const state *s, const char *label) {
     const model *m = f->m;
     j->cam = (int)(c - f->cam);

@@ -68,7 +68,7 @@ struct render {
     int in_frame, have_frame;
     double eye[3];
     double view[16], proj[16];
-    double near_m, far_m;       /* the camera's clip distances, m */
+    double near_m;              /* the camera's near clip distance, m */
     double tan_x, tan_y;        /* tangents of the half fields of view */
     double px_per_m_at_1m;      /* image pixels per metre across the view at 1 m distance */
     long frame_tris;            /* triangles sent to the backend this frame */
@@ -566,7 +566,6 @@ int render_begin(render *r, const render_camera *cam, error *e) {
     render_view_matrix(cam, r->view);
     render_proj_matrix(cam, (double)r->w / r->h, r->proj);
     r->near_m = cam->near_m;
-    r->far_m = cam->far_m;
     r->tan_y = tan(0.5 * cam->fov_y_deg * M_PI / 180.0);
     r->tan_x = r->tan_y * r->w / r->h;
     r->px_per_m_at_1m = 0.5 * r->h / r->tan_y;
@@ -716,46 +715,9 @@ void render_draw_lines(render *r, const double *pts, int n, float width_m, const
     r->ndstrip += nf;
 }
 
-/* 1 if the ray from the eye through image point (px, py) (pixels, y down from the top; pixel
- * centres at half-integers) meets the ground z = z_m in front of the eye, between 1.01 near
- * and far / 1.01, within [-half, half]^2. */
-static int render_ray_on_ground(const render *r, double px, double py, double z_m, double half) {
-    /* eye-space direction (x right, y up, z = -1) into the world: view rows are s, u, -f */
-    double dx = (2 * px / r->w - 1) * r->tan_x, dy = (1 - 2 * py / r->h) * r->tan_y, d[3];
-    for (int k = 0; k < 3; k++) d[k] = r->view[4 * k] * dx + r->view[4 * k + 1] * dy - r->view[4 * k + 2];
-    if (!(fabs(d[2]) > 1e-12)) return 0;
-    double t = (z_m - r->eye[2]) / d[2];   /* also the eye-space depth: d's -z component is 1 */
-    if (!(t > 1.01 * r->near_m && t < r->far_m / 1.01)) return 0;
-    double x = r->eye[0] + t * d[0], y = r->eye[1] + t * d[1];
-    return fabs(x) <= half && fabs(y) <= half;
-}
-
-/* The image rows [*row0, *row1) (top row 0) that the ground plane covers whole, with a pixel
- * to spare on every side: rows whose points one pixel beyond both ends are on the ground (the
- * ground's image is convex, so such a row is covered between them; the rows where each end is
- * are an interval, so these are too), less one row at each end. Empty (*row0 = *row1) when
- * the eye is not above the ground. */
-static void render_ground_rows(const render *r, double z_m, int *row0, int *row1) {
-    double half = r->ground.half_size_m;
-    int best0 = 0, best1 = 0, run0 = -1;
-    for (int y = 0; y <= r->h && r->eye[2] > z_m; y++) {
-        int on = y < r->h && render_ray_on_ground(r, -1.0, y + 0.5, z_m, half) &&
-                 render_ray_on_ground(r, r->w + 1.0, y + 0.5, z_m, half);
-        if (on && run0 < 0) run0 = y;
-        if (!on && run0 >= 0) {
-            if (y - run0 > best1 - best0) { best0 = run0; best1 = y; }
-            run0 = -1;
-        }
-    }
-    *row0 = best1 - best0 > 2 ? best0 + 1 : 0;
-    *row1 = best1 - best0 > 2 ? best1 - 1 : 0;
-}
-
 void render_draw_ground(render *r, double z_m) {
     assert(r->in_frame);
-    int row0, row1;
-    render_ground_rows(r, z_m, &row0, &row1);
-    render_gl_draw_ground(r->gl, z_m, r->ground.half_size_m, r->ground.tile_m, row0, row1);
+    render_gl_draw_ground(r->gl, z_m, r->ground.half_size_m, r->ground.tile_m);
 }
 
 void render_text(render *r, int x, int y, const char *text, int scale, const float rgba[4]) {

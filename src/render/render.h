@@ -157,10 +157,7 @@ void render_draw_id_triangles(render *r, const double *xyz, int nt, unsigned fir
  * translucent). n < 2 draws nothing. */
 void render_draw_lines(render *r, const double *pts, int n, float width_m, const float rgba[4]);
 
-/* Draws the ground (current style) as the plane z = z_m, seen from above only. Drawn first in
- * a frame without a kept background, it is cheaper: where it covers whole rows of the image
- * it stands in for the clear (the meshes drawn after it are depth-tested against it as
- * usual); drawn last, the pixels the meshes hide are not shaded. With a kept
+/* Draws the ground (current style) as the plane z = z_m, seen from above only. With a kept
  * background (render_keep_background) only where that image is open (nothing drawn into it):
  * the ground is beyond the kept scene, and a ground that cuts into it is cut off at the box
  * of its open pixels. */
@@ -248,12 +245,8 @@ void render_gl_draw_id_triangle(render_gl *g, const float xyz[9], unsigned id);
 /* Unlit, double-sided triangle strip of n world-space points (3 floats each). */
 void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgba[4],
                           int translucent);
-/* Lit textured square [-half, half]^2 at height z; texture repeats every 2*tile_m. Image rows
- * [row0, row1) (top row 0) are wholly covered by it: as the first draw of a frame without a
- * kept background it is drawn there instead of the clear, and only the other rows are
- * cleared. */
-void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m, int row0,
-                           int row1);
+/* Lit textured square [-half, half]^2 at height z; texture repeats every 2*tile_m. */
+void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m);
 /* Flushes the frame to the rasteriser; 0 with e set on a GL error. */
 int render_gl_end(render_gl *g, error *e);
 /* The image into dst (w*h*4 bytes): RGBA, top row first, 4*w bytes per row (waits for the

@@ -45,7 +45,6 @@ struct render_gl {
                               plane's); w = 0: none */
     int pack_invert;       /* GL_MESA_pack_invert: glReadPixels gives rows top first */
     int pending;           /* a frame is flushed but not read back yet */
-    int need_clear;        /* the frame is begun and not cleared yet (gl_clear_pending) */
     int w, h;
     gl_mesh *meshes;
     int nmesh, cap_mesh;
@@ -322,23 +321,13 @@ int render_gl_begin(render_gl *g, const double view[16], const double proj[16],
     glViewport(0, 0, g->w, g->h);
     glClearColor(bg[0], bg[1], bg[2], 1.0f);
     glDepthMask(GL_TRUE);
-    /* without a kept background the clear waits for the first draw: a ground drawn first
-       stands in for it where it covers whole rows (render_gl_draw_ground) */
     if (g->bg_fbo) gl_copy_image(g, g->bg_fbo, g->fbo);
-    g->need_clear = !g->bg_fbo;
+    else glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixd(proj);
     glMatrixMode(GL_MODELVIEW);
     glLoadMatrixd(view);
     return 1;
-}
-
-/* Clears the image to the background colour and the far depth if the frame is not cleared
- * yet (every draw but a first ground calls it). */
-static void gl_clear_pending(render_gl *g) {
-    if (!g->need_clear) return;
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    g->need_clear = 0;
 }
 
 /* Blending for translucent draws: colour = src a + dst (1 - a); the destination alpha is kept
@@ -358,7 +347,6 @@ void render_gl_draw_mesh(render_gl *g, int id, const double model[16], const flo
                          int translucent) {
     assert(id >= 0 && id < g->nmesh);
     const gl_mesh *m = &g->meshes[id];
-    gl_clear_pending(g);
     glLoadMatrixd(g->view);
     glMultMatrixd(model);
     glEnable(GL_LIGHTING);
@@ -379,7 +367,6 @@ void render_gl_draw_mesh(render_gl *g, int id, const double model[16], const flo
 }
 
 void render_gl_draw_id_triangle(render_gl *g, const float xyz[9], unsigned id) {
-    gl_clear_pending(g);
     glLoadMatrixd(g->view);
     glDisable(GL_LIGHTING);
     glColor3ub((GLubyte)(id & 255), (GLubyte)(id >> 8 & 255), (GLubyte)(id >> 16 & 255));
@@ -390,7 +377,6 @@ void render_gl_draw_id_triangle(render_gl *g, const float xyz[9], unsigned id) {
 
 void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgba[4],
                           int translucent) {
-    gl_clear_pending(g);
     glLoadMatrixd(g->view);
     glDisable(GL_LIGHTING);
     glDisable(GL_CULL_FACE);
@@ -403,33 +389,9 @@ void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgb
     glEnable(GL_CULL_FACE);
 }
 
-/* Clears image rows [y0, y1) (top row 0), colour and depth. */
-static void gl_clear_rows(const render_gl *g, int y0, int y1) {
-    if (y1 <= y0) return;
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(0, g->h - y1, g->w, y1 - y0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_SCISSOR_TEST);
-}
-
-void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m, int row0,
-                           int row1) {
+void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m) {
     static const float white[4] = {1, 1, 1, 1};
     double t = half / (2 * tile_m);   /* texture period: two tiles */
-    /* the first draw of a frame to be cleared: the ground covers rows [row0, row1) whole, so
-       it is drawn there instead of the clear, depth test off (it writes every pixel's colour
-       and depth; what is drawn later is depth-tested against it, so what is below the
-       ground stays hidden); only the other rows are cleared. make run's side camera: the
-       colour and depth clear was 3.1 ms of rasteriser CPU a frame, the ground's rows are 72 %
-       of the image */
-    int first = g->need_clear;
-    if (first) {
-        if (row1 <= row0) row0 = row1 = 0;
-        gl_clear_rows(g, 0, row0);
-        gl_clear_rows(g, row1, g->h);
-        g->need_clear = 0;
-        glDepthFunc(GL_ALWAYS);
-    }
     /* with a kept background, the ground shows only where that image is open (its depth the
        far plane's, e.g. through a vehicle's windows): outside the box of those pixels llvmpipe
        would only reject it, pixel by pixel, by the depth test (make run's on-board camera:
@@ -455,11 +417,9 @@ void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m, i
     glBindTexture(GL_TEXTURE_2D, 0);
     glDisable(GL_TEXTURE_2D);
     glDisable(GL_SCISSOR_TEST);
-    if (first) glDepthFunc(GL_LEQUAL);
 }
 
 int render_gl_end(render_gl *g, error *e) {
-    gl_clear_pending(g);
     glFlush();   /* the rasteriser threads start on the frame; render_gl_pixels waits */
     g->pending = 1;
     return gl_check("while drawing the frame", e);
