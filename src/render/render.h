@@ -14,9 +14,10 @@
  *
  * Coordinates are world metres (crashbox is z-up, but nothing here assumes it except the
  * ground, which is the plane z = const). Opaque geometry is drawn as it is submitted; anything
- * with alpha < 1, and all text, is kept and drawn in render_end: translucent items back to
- * front (by distance of their origin from the eye) with blending and without depth writes,
- * then text on top of everything. Lighting: a key light from the upper left of the camera, a
+ * with alpha < 1 is kept and drawn in render_end, back to front (by distance of its centre
+ * from the eye) with blending and without depth writes. Text goes on top of everything: it
+ * is blended into the image on the CPU when the frame is read back (render_pixels,
+ * render_read_pixels), not rasterised. Lighting: a key light from the upper left of the camera, a
  * weaker fill from the lower right and an ambient term, fixed to the camera so that bodies
  * are shaded the same way from any viewpoint. Back faces are culled (meshes must be
  * counter-clockwise seen from outside, as mesh.h promises). No antialiasing.
@@ -29,7 +30,8 @@
  * Memory: meshes are copied to the backend once; frames allocate nothing once the per-frame
  * lists have grown to the scene's size (first frame). Threads: a render must be used by one
  * thread at a time (the GL context is bound to the calling thread in render_begin /
- * render_add_mesh, render_pixels); different renders may live in different threads. In one
+ * render_add_mesh, render_pixels; render_release lets go of it before another thread takes
+ * over); different renders may live in different threads. In one
  * thread, end a frame (render_end) before touching another render; several renders may have
  * ended frames rasterising at once (frames.c draws one camera while another's rasterises).
  */
@@ -155,7 +157,10 @@ void render_draw_id_triangles(render *r, const double *xyz, int nt, unsigned fir
  * translucent). n < 2 draws nothing. */
 void render_draw_lines(render *r, const double *pts, int n, float width_m, const float rgba[4]);
 
-/* Draws the ground (current style) as the plane z = z_m, seen from above only. */
+/* Draws the ground (current style) as the plane z = z_m, seen from above only. With a kept
+ * background (render_keep_background) only where that image is open (nothing drawn into it):
+ * the ground is beyond the kept scene, and a ground that cuts into it is cut off at the box
+ * of its open pixels. */
 void render_draw_ground(render *r, double z_m);
 
 /* Queues text to be drawn on top of the image with the built-in 5x7 font (font.h: ASCII, °,
@@ -178,6 +183,10 @@ int render_keep_background(render *r, error *e);
 /* Drops the kept background: frames are cleared again. */
 void render_drop_background(render *r);
 
+/* Lets go of the GL context in the calling thread (outside a frame), so that another thread
+ * may use r next (frames.c hands its renderers to a render thread). NULL is ignored. */
+void render_release(render *r);
+
 /* Triangles of the meshes drawn in the current or last frame (after culling and levels). */
 long render_frame_triangles(const render *r);
 
@@ -188,7 +197,8 @@ long render_frame_triangles(const render *r);
 int render_end(render *r, error *e);
 
 /* The last finished frame: w x h RGBA pixels, top row first, *stride bytes per row (4*w);
- * alpha is 255. Waits for the rasteriser the first time after render_end. Owned by r; valid
+ * alpha is 255; the queued text is blended in. Waits for the rasteriser the first time after
+ * render_end. Owned by r; valid
  * until the next render_begin or render_destroy. NULL if reading the frame back failed (a GL
  * error). */
 const unsigned char *render_pixels(render *r, int *stride);
@@ -217,10 +227,14 @@ int render_gl_add_mesh(render_gl *g, const float *vtx, int nvtx, const unsigned 
 int render_gl_set_ground_texture(render_gl *g, const unsigned char *texels, int size,
                                  int nlevels, error *e);
 /* Keeps a copy of the current image, colour and depth (after render_gl_end), and begins every
- * later frame from it instead of clearing. 0 with e set on a GL error (nothing kept). */
+ * later frame from it instead of clearing; the ground is then drawn only within the box of
+ * the image's open pixels (depth still the far plane's). 0 with e set on a GL error or
+ * when memory runs out (nothing kept). */
 int render_gl_keep_background(render_gl *g, error *e);
 /* Frees the kept image: frames are cleared again. */
 void render_gl_drop_background(render_gl *g);
+/* Unbinds the context from the calling thread. */
+void render_gl_release(render_gl *g);
 int render_gl_begin(render_gl *g, const double view[16], const double proj[16],
                     const float bg[4], error *e);
 /* Lit mesh with model matrix. translucent: blend, no depth writes. */
@@ -233,14 +247,10 @@ void render_gl_draw_strip(render_gl *g, const float *xyz, int n, const float rgb
                           int translucent);
 /* Lit textured square [-half, half]^2 at height z; texture repeats every 2*tile_m. */
 void render_gl_draw_ground(render_gl *g, double z, double half, double tile_m);
-/* Overlay rectangles in pixels (x, y, w, h each; y down from the top), blended, no depth. */
-void render_gl_draw_rects(render_gl *g, const int *rects, int n, const float rgba[4]);
 /* Flushes the frame to the rasteriser; 0 with e set on a GL error. */
 int render_gl_end(render_gl *g, error *e);
-/* The image: w x h RGBA, top row first, 4*w bytes per row (waits for the rasteriser; NULL on
- * a GL error). */
-const unsigned char *render_gl_pixels(render_gl *g);
-/* The same into dst (w*h*4 bytes); 1, or 0 on a GL error. */
+/* The image into dst (w*h*4 bytes): RGBA, top row first, 4*w bytes per row (waits for the
+ * rasteriser); 1, or 0 on a GL error. */
 int render_gl_read_into(render_gl *g, unsigned char *dst);
 
 #endif
