@@ -4,7 +4,7 @@
  * rows, RGB with a filter byte, in one of nbuf buffers allocated at creation: the one pass
  * over the pixels the simulation thread pays) and carries on; writer threads (one per online
  * processor, at most FRAMEWRITER_MAX_THREADS) take the frames in submission order, compress
- * them with framepng.h (libdeflate, RGB files, atomic) and write them, several at once, so
+ * them with framepng.h (ISA-L igzip, RGB files, atomic) and write them, several at once, so
  * PNG encoding runs on every core in parallel with the stepping and rendering. When every
  * buffer is waiting to be written, submit blocks until one is free, so memory stays bounded
  * and a slow disk slows the run down instead of growing a queue. One writer serves frames of
