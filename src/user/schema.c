@@ -141,7 +141,7 @@ const cfg_key cfg_keys[] = {
     {"motion.direction", CFG_T_VEC3, 0, -1, 1, "[0, -1, 0]", NULL, "free: direction of speed_kmh, world"},
     {"motion.roll_rate_deg_s", CFG_T_NUM, 0, -5000, 5000, "0", NULL, "free: initial roll rate about the vehicle x axis, deg/s"},
     {"motion.roll_pivot_m", CFG_T_VEC3, 0, -10, 10, NULL, NULL, "free: the point the initial roll turns about (vehicle frame, m; the tripped edge): the centre of mass gets the vertical velocity that starts this point's at zero, so it slides on the ground instead of striking it (absent: the roll is about the centre of mass)"},
-    {"motion.table", CFG_T_PATH, 0, 0, 0, NULL, NULL, "replay: CSV of the vehicle-frame origin's pose, time_s, x_m, y_m, z_m, qw, qx, qy, qz (world; a run's vehicle.csv; configs/motions/), placed by position_m and rotation_deg"},
+    {"motion.table", CFG_T_PATH, 0, 0, 0, NULL, NULL, "replay: CSV of the vehicle-frame origin's pose, time_s, x_m, y_m, z_m, qw, qx, qy, qz (world; a run's vehicle.csv is one), placed by position_m and rotation_deg"},
     {"motion.pulse", CFG_T_INCLUDE, CFG_NO_AUTO, 0, 0, NULL, NULL, "sled: the crash pulse, inline or a file (configs/pulses/)"},
     {"motion.pulse.name", CFG_T_STR, CFG_NAME, 0, 0, "", NULL, "pulse name"},
     {"motion.pulse.description", CFG_T_STR, 0, 0, 0, "", NULL, "what it is"},
