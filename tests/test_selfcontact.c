@@ -176,6 +176,7 @@ typedef struct standing {
     double *wh, *wn, *wt;        /* world meshes (reference posture) */
     double c0[3], c7[3];         /* occipital condyles, C7/T1, m */
     double menton[3], notch[3];  /* lowest head point in front of C0; top of the exposed chest front */
+    double trunk_lo[3], trunk_hi[3];   /* the upper trunk mesh's bounding box (world), m */
     core sph, cap;
 } standing;
 
@@ -217,6 +218,12 @@ static int standing_load(const char *id, standing *b) {
     seg_pose_ref(b->trunk, t);
     b->wt = world_mesh(b->trunk, I, t);
     core_of(b->trunk, I, t, &b->cap);
+    for (int k = 0; k < 3; k++) b->trunk_lo[k] = 1e30, b->trunk_hi[k] = -1e30;
+    for (int i = 0; b->wt && i < b->trunk->surf.nv; i++)
+        for (int k = 0; k < 3; k++) {
+            b->trunk_lo[k] = fmin(b->trunk_lo[k], b->wt[3 * i + k]);
+            b->trunk_hi[k] = fmax(b->trunk_hi[k], b->wt[3 * i + k]);
+        }
     memcpy(b->c0, b->m->joint[JNT_HEAD_NECK].center0, sizeof b->c0);
     memcpy(b->c7, b->m->joint[JNT_NECK_UPPER_TRUNK].center0, sizeof b->c7);
     /* menton: the lowest head vertex in front of the condyles */
@@ -242,53 +249,54 @@ static void standing_free(standing *b) {
     model_free(b->m);
 }
 
-/* Smallest head flexion (deg, 0.5° steps, head and neck turned about C7/T1 alone, as in the
- * NBDL run where C0–C2 stays near 0° until the contact) at which the primitives meet (prim)
- * and at which the meshes' chin meets the exposed chest (mesh); -1 if not by 90°. */
-static void meeting_angles(const standing *b, double *prim, double *mesh_deg) {
+/* A head vertex that counts for the mesh meeting (p0 before the turn, p after it). */
+typedef int (*vertex_counts)(const standing *b, const double p0[3], const double p[3]);
+
+/* Smallest turn (deg, 0.5° steps to 90°, head and neck about C7/T1 by `turn`) at which the
+ * primitives meet (prim) and a counted head vertex enters the upper trunk's mesh outside the
+ * neck's (mesh). -1: none by 90°. */
+static void turn_angles(const standing *b, void (*turn)(double p[3], const double c[3], double th),
+                        vertex_counts counts, double *prim, double *mesh_deg) {
     *prim = *mesh_deg = -1;
     for (double deg = 0; deg <= 90 && (*prim < 0 || *mesh_deg < 0); deg += 0.5) {
         double th = deg * M_PI / 180;
         core s = b->sph;
-        flex_about(s.a, b->c7, th);
+        turn(s.a, b->c7, th);
         memcpy(s.b, s.a, sizeof s.a);
         if (*prim < 0 && sphere_capsule_gap(&s, &b->cap) <= 0) *prim = deg;
         for (int i = 0; *mesh_deg < 0 && i < b->head->surf.nv; i++) {
             double p[3];
             memcpy(p, b->wh + 3 * i, sizeof p);
-            if (p[2] > b->c0[2] || p[0] < b->c7[0]) continue;   /* the face below the condyles */
-            flex_about(p, b->c7, th);
-            if (p[2] > b->c7[2] + 0.03) continue;
-            if (inside(b->trunk, b->wt, p) && !inside(b->neck, b->wn, p)) *mesh_deg = deg;
+            turn(p, b->c7, th);
+            if (counts(b, b->wh + 3 * i, p) && inside(b->trunk, b->wt, p) && !inside(b->neck, b->wn, p))
+                *mesh_deg = deg;
         }
     }
 }
 
-/* Smallest lateral bend (deg, head and neck about C7/T1, to the right) at which the primitives
- * meet (prim) and a head vertex enters the upper trunk's mesh outside the neck's (mesh). */
+/* Flexion: the face below the condyles, ending no higher than 30 mm above C7/T1. */
+static int face_counts(const standing *b, const double p0[3], const double p[3]) {
+    return !(p0[2] > b->c0[2] || p0[0] < b->c7[0]) && p[2] <= b->c7[2] + 0.03;
+}
+
+/* Smallest forward flexion (deg; head and neck turned about C7/T1 alone, as in the NBDL run
+ * where C0–C2 stays near 0° until the contact) at which the primitives meet and the meshes'
+ * chin meets the exposed chest (turn_angles). */
+static void meeting_angles(const standing *b, double *prim, double *mesh_deg) {
+    turn_angles(b, flex_about, face_counts, prim, mesh_deg);
+}
+
+/* Lateral bend: any head vertex within the upper trunk mesh's bounding box (a cheap reject). */
+static int box_counts(const standing *b, const double p0[3], const double p[3]) {
+    (void)p0;
+    for (int k = 0; k < 3; k++)
+        if (p[k] < b->trunk_lo[k] || p[k] > b->trunk_hi[k]) return 0;
+    return 1;
+}
+
+/* Smallest lateral bend (deg, to the right) at which the primitives and the meshes meet. */
 static void bending_angles(const standing *b, double *prim, double *mesh_deg) {
-    *prim = *mesh_deg = -1;
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; k++) lo[k] = 1e30, hi[k] = -1e30;
-    for (int i = 0; i < b->trunk->surf.nv; i++)
-        for (int k = 0; k < 3; k++) {
-            lo[k] = fmin(lo[k], b->wt[3 * i + k]);
-            hi[k] = fmax(hi[k], b->wt[3 * i + k]);
-        }
-    for (double deg = 0; deg <= 90 && (*prim < 0 || *mesh_deg < 0); deg += 0.5) {
-        double th = deg * M_PI / 180;
-        core s = b->sph;
-        bend_about(s.a, b->c7, th);
-        memcpy(s.b, s.a, sizeof s.a);
-        if (*prim < 0 && sphere_capsule_gap(&s, &b->cap) <= 0) *prim = deg;
-        for (int i = 0; *mesh_deg < 0 && i < b->head->surf.nv; i++) {
-            double p[3];
-            memcpy(p, b->wh + 3 * i, sizeof p);
-            bend_about(p, b->c7, th);
-            if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2]) continue;
-            if (inside(b->trunk, b->wt, p) && !inside(b->neck, b->wn, p)) *mesh_deg = deg;
-        }
-    }
+    turn_angles(b, bend_about, box_counts, prim, mesh_deg);
 }
 
 /* The head–upper-trunk pair is active in every size (not among the pairs sim.c skips because
